@@ -1,0 +1,100 @@
+#include "boundaries.hh"
+
+#include <algorithm>
+#include <cmath>
+
+namespace granflow {
+
+namespace {
+double overlap(double a0, double a1, double b0, double b1) { return std::max(0.0, std::min(a1, b1) - std::max(a0, b0)); }
+}  // namespace
+
+Boundaries::Boundaries(const Grid& grid, const Scene& scene)
+    : grid_(grid), orifice_(scene.orifice), push_(scene.push), walls_(scene.walls) {}
+
+double Boundaries::open_fraction(const ContinuumState& state, double x0, double x1) const {
+  if (!state.orifice_open || x1 <= x0) return 0.0;
+  const double half = 0.5 * state.orifice_width;
+  return overlap(x0, x1, orifice_.center - half, orifice_.center + half) / (x1 - x0);
+}
+
+double Boundaries::node_open_fraction(const ContinuumState& state, int i) const {
+  const double x = grid_.node_x(i);
+  return open_fraction(state, std::max(0.0, x - 0.5 * grid_.h), std::min(grid_.width(), x + 0.5 * grid_.h));
+}
+
+double Boundaries::face_open_fraction(const ContinuumState& state, int i) const {
+  return open_fraction(state, grid_.node_x(i), grid_.node_x(i + 1));
+}
+
+double Boundaries::plate_coverage(double x0, double x1) const {
+  if (!has_plate() || x1 <= x0) return 0.0;
+  return overlap(x0, x1, push_.x_min, push_.x_max) / (x1 - x0);
+}
+
+double Boundaries::cell_solid_fraction(int i, int k, double plate_height) const {
+  const double cover = plate_coverage(grid_.node_x(i), grid_.node_x(i + 1));
+  if (cover == 0.0) return 0.0;
+  return cover * std::clamp((plate_height - grid_.node_z(k)) / grid_.h, 0.0, 1.0);
+}
+
+void Boundaries::apply_wall(Eigen::Vector3d& u, const Eigen::Vector3d& n, const Eigen::Vector3d& w, double s,
+                            double mu) {
+  if (s <= 0.0) return;
+  const Eigen::Vector3d relative = u - w;
+  const double into_wall = relative.dot(n);  // > 0: pressing on the wall
+  const Eigen::Vector3d tangential = relative - into_wall * n;
+  u -= s * into_wall * n;  // normal velocity -> wall's (blended by s)
+  const double normal_impulse = s * into_wall;  // per unit mass; > 0 compressive
+  const double slip = tangential.norm();
+  if (slip == 0.0) return;
+  const double stick_impulse = s * slip;
+  const double cap = mu * std::max(normal_impulse, 0.0);
+  if (stick_impulse <= cap)
+    u -= s * tangential;  // stick
+  else
+    u -= (cap / slip) * tangential;  // slide at the Coulomb limit
+}
+
+bool Boundaries::is_constrained(const ContinuumState& state, int i, int k) const {
+  if (i == 0 || i == grid_.nx) return true;
+  if (k == 0 && node_open_fraction(state, i) < 1.0) return true;
+  if (has_plate() && grid_.node_z(k) <= state.plate_height + 1e-9 * grid_.h) {
+    const double x = grid_.node_x(i);
+    if (plate_coverage(std::max(0.0, x - 0.5 * grid_.h), std::min(grid_.width(), x + 0.5 * grid_.h)) > 0) return true;
+  }
+  return false;
+}
+
+void Boundaries::constrain(ContinuumState& state) const {
+  const Eigen::Vector3d out_left(-1, 0, 0), out_right(1, 0, 0), out_down(0, 0, -1);
+  const Eigen::Vector3d at_rest = Eigen::Vector3d::Zero();
+  const Eigen::Vector3d plate_velocity(0, 0, state.push_speed);
+  std::vector<double> base_closed(grid_.nx + 1), plate_cover(grid_.nx + 1);
+  for (int i = 0; i <= grid_.nx; ++i) {
+    base_closed[i] = 1.0 - node_open_fraction(state, i);
+    const double x = grid_.node_x(i);
+    plate_cover[i] = plate_coverage(std::max(0.0, x - 0.5 * grid_.h), std::min(grid_.width(), x + 0.5 * grid_.h));
+  }
+  const double plate_tolerance = 1e-9 * grid_.h;
+  for (int k = 0; k <= grid_.nz; ++k)
+    for (int j = 0; j < grid_.ny; ++j)
+      for (int i = 0; i <= grid_.nx; ++i) {
+        double* v = &state.velocity[3 * grid_.node(i, j, k)];
+        Eigen::Vector3d u(v[0], v[1], v[2]);
+        if (i == 0) apply_wall(u, out_left, at_rest, 1.0, walls_.mu);
+        if (i == grid_.nx) apply_wall(u, out_right, at_rest, 1.0, walls_.mu);
+        const bool in_plate = plate_cover[i] > 0 && grid_.node_z(k) <= state.plate_height + plate_tolerance;
+        if (in_plate && state.plate_height > 0) {
+          apply_wall(u, out_down, plate_velocity, plate_cover[i], walls_.base_mu);
+          if (k == 0) apply_wall(u, out_down, at_rest, (1.0 - plate_cover[i]) * base_closed[i], walls_.base_mu);
+        } else if (k == 0) {
+          apply_wall(u, out_down, at_rest, base_closed[i], walls_.base_mu);
+        }
+        v[0] = u.x();
+        v[1] = u.y();
+        v[2] = u.z();
+      }
+}
+
+}  // namespace granflow

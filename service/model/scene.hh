@@ -1,0 +1,109 @@
+// Scene: every parameter of one simulated container, in DEM units
+// (d = particle diameter, m = particle mass, g = gravity, tau = sqrt(d/g)).
+// Filled from a TOML scene file by service/io/scene_file; the model only reads it.
+// Positions: x across the silo (0..width), y the periodic depth (0..depth),
+// z up (0 = base .. height).
+#pragma once
+
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace granflow {
+
+/// Solid density of a particle, m / d^3 (a sphere of diameter 1 has mass 1).
+constexpr double kSolidDensity = 6.0 / 3.14159265358979323846;
+
+struct ContainerParams {
+  double width = 150.0;   ///< x extent, d
+  double depth = 8.0;     ///< y extent (periodic), d
+  double height = 70.0;   ///< z extent of the grid, d
+};
+
+struct GridParams {
+  double h = 2.5;  ///< grid spacing in x and z, d (adjusted so width / h is whole)
+  /// Cell layers in y: 0 = automatic (1 for a quasi-2D scene, i.e. nothing depends
+  /// on y, which holds for every scene granflow describes today), n > 0 forces n
+  /// layers of spacing depth / n (a 3D run of the same scene).
+  int y_layers = 0;
+};
+
+/// Initial material: a pile filled to fill_height with packing fraction phi(z).
+struct MaterialParams {
+  double fill_height = 60.0;  ///< initial free-surface height, d
+  double phi = 0.6;           ///< uniform initial packing fraction (used when phi_profile is empty)
+  /// Optional piecewise-linear profile of (z in d, phi), sorted by z; overrides phi.
+  std::vector<std::pair<double, double>> phi_profile;
+  double bulk_modulus = 2000.0;   ///< K, m g / d^2
+  double shear_modulus = 1000.0;  ///< G, m g / d^2
+};
+
+/// Drucker-Prager yield mu_y(phi) = clamp(mu_0 + beta (phi - phi_0), mu_min, mu_max),
+/// with an optional mu(I) rate dependence.
+struct YieldParams {
+  double mu_0 = 0.45;     ///< friction coefficient at phi_0
+  double beta = 2.0;      ///< d mu_y / d phi
+  double phi_0 = 0.60;    ///< reference packing fraction
+  double mu_min = 0.05;   ///< lower clamp of mu_y
+  double mu_max = 1.0;    ///< upper clamp of mu_y
+  double phi_sep = 0.50;  ///< below it the material is disconnected: no stress
+  bool rate_dependent = false;  ///< enable mu(I): mu = mu_y + (mu_2 - mu_y) / (I_0 / I + 1)
+  double mu_2 = 0.9;            ///< mu(I) limit at large inertial number
+  double inertial_i0 = 0.3;     ///< I_0 of mu(I)
+};
+
+/// Slot orifice in the base, across the whole depth.
+struct OrificeParams {
+  double center = 75.0;  ///< x of the slot centre, d
+  double width = 8.0;    ///< slot width, d (not rounded to the grid)
+  bool open = false;     ///< open at t = 0
+};
+
+/// Rigid plate in the base section x_min..x_max, moving up at `speed`.
+struct PushParams {
+  double x_min = 0.0;   ///< d
+  double x_max = 0.0;   ///< d (x_min == x_max: no plate)
+  double speed = 0.0;   ///< d / tau, positive up
+  double z_max = 20.0;  ///< highest plate position, d
+};
+
+struct WallParams {
+  double mu = 0.5;        ///< Coulomb friction of the side walls
+  double base_mu = 0.5;   ///< Coulomb friction of the base and the plate
+};
+
+struct NumericsParams {
+  double cfl = 0.5;             ///< dt = cfl * h / (c_p + |u|max); 0 < cfl <= 1
+  double dt = 0.0;              ///< forced time step, tau (0: from the CFL limits)
+  int reinit_every = 20;        ///< level-set fast-marching reinitialisation interval, steps
+  double hourglass = 0.05;      ///< hourglass damping fraction per step (0..0.5)
+  double relax_tolerance = 1e-4;  ///< initial equilibrium: |div sigma + rho g| / (rho g) in the bulk
+  int relax_max_steps = 200000;   ///< give up on the initial equilibrium after this many steps
+  double max_speed_factor = 1.0;  ///< |u| above this times c_p is reported as an instability
+  /// Damping of elastic vibration: a viscous stress tau_v * (objective rate of
+  /// the stress actually realised), tau_v = elastic_damping * h / c_p, i.e. this
+  /// fraction of critical damping for the grid's fastest mode (0..0.9). Steady
+  /// plastic flow (stress not changing) is not damped. Stable for
+  /// dt < (sqrt(1 + z^2) - z) h / c_p.
+  double elastic_damping = 0.3;
+};
+
+struct PhysicsParams {
+  double gravity = 1.0;  ///< g along -z, d / tau^2
+};
+
+struct Scene {
+  std::string name = "scene";
+  std::string source;  ///< file the scene came from (for messages)
+  ContainerParams container;
+  GridParams grid;
+  MaterialParams material;
+  YieldParams yield;
+  OrificeParams orifice;
+  PushParams push;
+  WallParams walls;
+  NumericsParams numerics;
+  PhysicsParams physics;
+};
+
+}  // namespace granflow

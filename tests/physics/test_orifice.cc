@@ -1,0 +1,58 @@
+// Verification 9: the orifice. Under a settled pile, opening the slot makes
+// material leave with a flux that grows with the width (6, 6.5 and 7 d all
+// differ, in order: the width is not rounded to the 2.5 d grid), and closing
+// it again brings the pile back to rest.
+#include <gtest/gtest.h>
+
+#include "scenes.hh"
+
+namespace granflow {
+namespace {
+
+Scene pile(double width) {
+  Scene s = test::column(40.0, 30.0, 2.5, 0.5);
+  s.orifice.center = 20.0;
+  s.orifice.width = width;
+  return s;
+}
+
+/// Mass discharged in the 3 tau after opening.
+double discharge(ContinuumSolver& solver) {
+  solver.relax_to_equilibrium();
+  solver.set_orifice_open(true);
+  solver.advance_to(3.0);
+  return solver.discharged_mass();
+}
+
+TEST(Orifice, FluxGrowsWithWidth) {
+  std::vector<double> out;
+  for (double w : {6.0, 6.5, 7.0}) {
+    ContinuumSolver solver(pile(w));
+    out.push_back(discharge(solver));
+    std::printf("width %.1f d: %.2f m discharged in 3 tau (%.2f m / tau)\n", w, out.back(), out.back() / 3);
+  }
+  EXPECT_GT(out[0], 1.0);
+  EXPECT_GT(out[1], out[0] * 1.01);
+  EXPECT_GT(out[2], out[1] * 1.01);
+}
+
+TEST(Orifice, ClosingBringsThePileToRest) {
+  ContinuumSolver solver(pile(6.0));
+  const double leaving = discharge(solver);
+  const double flowing = test::max_speed(solver);
+  solver.set_orifice_open(false);
+  solver.advance_to(8.0);
+  const double after_5 = test::max_speed(solver);
+  solver.advance_to(23.0);
+  const double after_20 = test::max_speed(solver);
+  const double extra = solver.discharged_mass() - leaving;
+  std::printf("open: max speed %.3g; closed: %.3g after 5 tau, %.3g after 20 tau; discharged after closing %.3g m\n",
+              flowing, after_5, after_20, extra);
+  EXPECT_GT(flowing, 0.5);
+  EXPECT_LT(after_20, 0.01 * flowing);
+  EXPECT_LT(after_20, after_5);
+  EXPECT_EQ(extra, 0.0);
+}
+
+}  // namespace
+}  // namespace granflow

@@ -1,0 +1,62 @@
+// Verification 8: plane strain. A quasi-2D scene (nothing depends on y) run on
+// a single y layer and on four layers gives the same fields to 1e-6 relative:
+// relaxation to equilibrium, then the orifice opened for 1 tau of drainage.
+// The time step is forced so both runs take the same steps (the automatic
+// step would use the smaller y spacing of the 4-layer grid).
+#include <gtest/gtest.h>
+
+#include "scenes.hh"
+
+namespace granflow {
+namespace {
+
+Scene silo(int y_layers) {
+  Scene s = test::column(30.0, 20.0, 2.5, 0.4);
+  s.container.depth = 8.0;
+  s.grid.y_layers = y_layers;
+  s.orifice.center = 15.0;
+  s.orifice.width = 6.0;
+  s.orifice.open = true;
+  s.numerics.dt = 0.02;
+  return s;
+}
+
+/// Largest |a - b| over the fields of the two runs, relative to the largest |a|.
+double relative_difference(const std::vector<double>& a2d, const std::vector<double>& a3d, const Grid& g2,
+                           const Grid& g3, int components) {
+  double diff = 0, scale = 0;
+  for (int k = 0; k < g2.nz; ++k)
+    for (int i = 0; i < g2.nx; ++i)
+      for (int j = 0; j < g3.ny; ++j)
+        for (int q = 0; q < components; ++q) {
+          const double a = a2d[components * g2.cell(i, 0, k) + q], b = a3d[components * g3.cell(i, j, k) + q];
+          diff = std::max(diff, std::abs(a - b));
+          scale = std::max(scale, std::abs(a));
+        }
+  return scale > 0 ? diff / scale : diff;
+}
+
+TEST(PlaneStrain, OneLayerMatchesFourLayers) {
+  ContinuumSolver one(silo(1)), four(silo(4));
+  ASSERT_EQ(one.grid().ny, 1);
+  ASSERT_EQ(four.grid().ny, 4);
+  const RelaxationReport r1 = one.relax_to_equilibrium(), r4 = four.relax_to_equilibrium();
+  EXPECT_EQ(r1.steps, r4.steps);
+  one.advance_to(1.0);
+  four.advance_to(1.0);
+  ASSERT_EQ(one.steps(), four.steps());
+  const double d_stress = relative_difference(one.stress(), four.stress(), one.grid(), four.grid(), 6);
+  const double d_velocity = relative_difference(one.cell_velocity(), four.cell_velocity(), one.grid(), four.grid(), 3);
+  const double d_phi = relative_difference(one.phi(), four.phi(), one.grid(), four.grid(), 1);
+  const double d_mass = std::abs(one.discharged_mass() / four.discharged_mass() - 1);
+  std::printf("after 1 tau of drainage: relative differences stress %.2g velocity %.2g phi %.2g discharged %.2g\n",
+              d_stress, d_velocity, d_phi, d_mass);
+  EXPECT_GT(one.discharged_mass(), 0);
+  EXPECT_LT(d_stress, 1e-6);
+  EXPECT_LT(d_velocity, 1e-6);
+  EXPECT_LT(d_phi, 1e-6);
+  EXPECT_LT(d_mass, 1e-6);
+}
+
+}  // namespace
+}  // namespace granflow
