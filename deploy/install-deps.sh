@@ -1,0 +1,32 @@
+#!/usr/bin/env bash
+# Installs every Debian package granflow's build, tests and benchmarks need.
+# Idempotent: safe to run again; packages already present are left as they are.
+# Usage: sudo deploy/install-deps.sh      (or as root)
+set -euo pipefail
+
+packages=(
+  build-essential cmake ninja-build pkg-config
+  libeigen3-dev
+  libhdf5-dev hdf5-tools
+  libspdlog-dev libfmt-dev
+  libtomlplusplus-dev libcli11-dev
+  libgtest-dev googletest libbenchmark-dev
+  python3
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+
+if [ "${#missing[@]}" -eq 0 ]; then
+  echo "install-deps: all ${#packages[@]} packages already installed"
+  exit 0
+fi
+
+sudo_cmd=()
+[ "$(id -u)" -eq 0 ] || sudo_cmd=(sudo)
+echo "install-deps: installing ${missing[*]}"
+export DEBIAN_FRONTEND=noninteractive
+"${sudo_cmd[@]}" apt-get update -q
+"${sudo_cmd[@]}" apt-get install -y -q --no-install-recommends "${missing[@]}"
