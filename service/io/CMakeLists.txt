@@ -1,0 +1,9 @@
+# granflow_io: scene files (TOML) and HDF5 session files (to come).
+add_library(granflow_io STATIC
+  scene_keys.cc
+  scene_overrides.cc
+  scene_file.cc
+  scene_toml.cc)
+target_include_directories(granflow_io PUBLIC ${CMAKE_SOURCE_DIR}/service)
+target_link_libraries(granflow_io
+  PUBLIC granflow_model tomlplusplus::tomlplusplus fmt::fmt)

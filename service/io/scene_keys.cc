@@ -1,0 +1,218 @@
+#include "io/scene_keys.hh"
+
+#include <cmath>
+#include <type_traits>
+
+#include <fmt/format.h>
+
+namespace granflow {
+
+namespace {
+
+constexpr double kMaxPhi = 0.74;  // densest packing of equal spheres, rounded
+
+constexpr Bound above(double v) { return {v, false}; }
+constexpr Bound at_least(double v) { return {v, true}; }
+constexpr Bound at_most(double v) { return {v, true}; }
+
+/// A key whose kind follows from the type of `field` (the member it addresses).
+template <class T>
+SceneKey key(std::string_view section, std::string_view name, std::string_view unit, std::string_view help,
+             T* (*field)(Scene&), std::optional<Bound> lo = std::nullopt, std::optional<Bound> hi = std::nullopt) {
+  SceneKey k;
+  k.section = section;
+  k.name = name;
+  k.unit = unit;
+  k.help = help;
+  k.lo = lo;
+  k.hi = hi;
+  if constexpr (std::is_same_v<T, double>) k.kind = KeyKind::Real, k.real = field;
+  else if constexpr (std::is_same_v<T, int>) k.kind = KeyKind::Integer, k.integer = field;
+  else if constexpr (std::is_same_v<T, bool>) k.kind = KeyKind::Boolean, k.boolean = field;
+  else if constexpr (std::is_same_v<T, std::string>) k.kind = KeyKind::String, k.text = field;
+  else if constexpr (std::is_same_v<T, PhiProfile>) k.kind = KeyKind::Profile, k.profile = field;
+  else static_assert(sizeof(T) == 0, "no key kind for this member type");
+  return k;
+}
+
+std::vector<SceneKey> make_keys() {
+  return {
+      // [scene]
+      key("scene", "name", "",
+          "name of the scene, shown in logs and the run summary; not empty",
+          +[](Scene& s) { return &s.name; }),
+      // [container]
+      key("container", "width", "d",
+          "x extent, wall to wall",
+          +[](Scene& s) { return &s.container.width; }, above(0)),
+      key("container", "depth", "d",
+          "y extent (periodic)",
+          +[](Scene& s) { return &s.container.depth; }, above(0)),
+      key("container", "height", "d",
+          "z extent of the grid above the base",
+          +[](Scene& s) { return &s.container.height; }, above(0)),
+      // [grid]
+      key("grid", "h", "d",
+          "grid spacing in x and z (adjusted so width / h is whole); <= min(width, height)",
+          +[](Scene& s) { return &s.grid.h; }, above(0)),
+      key("grid", "y_layers", "",
+          "cell layers in y: 0 = automatic (1 for a quasi-2D scene), n > 0 forces n",
+          +[](Scene& s) { return &s.grid.y_layers; }, at_least(0)),
+      // [material]
+      key("material", "fill_height", "d",
+          "initial free-surface height; <= container.height",
+          +[](Scene& s) { return &s.material.fill_height; }, above(0)),
+      key("material", "phi", "",
+          "uniform initial packing fraction (used when phi_profile is empty)",
+          +[](Scene& s) { return &s.material.phi; }, above(0), at_most(kMaxPhi)),
+      key("material", "phi_profile", "[d, 1]",
+          "optional piecewise-linear [z, phi] pairs, z >= 0 increasing; overrides phi",
+          +[](Scene& s) { return &s.material.phi_profile; }, above(0), at_most(kMaxPhi)),
+      key("material", "bulk_modulus", "m g/d^2",
+          "bulk modulus K",
+          +[](Scene& s) { return &s.material.bulk_modulus; }, above(0)),
+      key("material", "shear_modulus", "m g/d^2",
+          "shear modulus G",
+          +[](Scene& s) { return &s.material.shear_modulus; }, above(0)),
+      // [yield]
+      key("yield", "mu_0", "",
+          "yield friction coefficient at phi_0",
+          +[](Scene& s) { return &s.yield.mu_0; }, at_least(0)),
+      key("yield", "beta", "",
+          "d mu_y / d phi",
+          +[](Scene& s) { return &s.yield.beta; }),
+      key("yield", "phi_0", "",
+          "reference packing fraction of mu_y",
+          +[](Scene& s) { return &s.yield.phi_0; }, above(0), at_most(kMaxPhi)),
+      key("yield", "mu_min", "",
+          "lower clamp of mu_y; <= mu_max",
+          +[](Scene& s) { return &s.yield.mu_min; }, at_least(0)),
+      key("yield", "mu_max", "",
+          "upper clamp of mu_y",
+          +[](Scene& s) { return &s.yield.mu_max; }, at_least(0)),
+      key("yield", "phi_sep", "",
+          "below this packing fraction the material is disconnected and carries no stress",
+          +[](Scene& s) { return &s.yield.phi_sep; }, at_least(0), at_most(kMaxPhi)),
+      key("yield", "rate_dependent", "",
+          "enable mu(I): mu = mu_y + (mu_2 - mu_y) / (I_0 / I + 1)",
+          +[](Scene& s) { return &s.yield.rate_dependent; }),
+      key("yield", "mu_2", "",
+          "mu(I) limit at large inertial number",
+          +[](Scene& s) { return &s.yield.mu_2; }, at_least(0)),
+      key("yield", "inertial_i0", "",
+          "I_0 of mu(I)",
+          +[](Scene& s) { return &s.yield.inertial_i0; }, above(0)),
+      // [orifice]
+      key("orifice", "center", "d",
+          "x of the slot centre; the slot must lie inside the base [0, container.width]",
+          +[](Scene& s) { return &s.orifice.center; }),
+      key("orifice", "width", "d",
+          "slot width (not rounded to the grid)",
+          +[](Scene& s) { return &s.orifice.width; }, above(0)),
+      key("orifice", "open", "",
+          "slot open at t = 0",
+          +[](Scene& s) { return &s.orifice.open; }),
+      // [push]
+      key("push", "x_min", "d",
+          "left end of the pushed base section; <= x_max",
+          +[](Scene& s) { return &s.push.x_min; }, at_least(0)),
+      key("push", "x_max", "d",
+          "right end of the pushed section; <= container.width (x_min == x_max: no plate)",
+          +[](Scene& s) { return &s.push.x_max; }, at_least(0)),
+      key("push", "speed", "d/tau",
+          "plate speed at t = 0, positive up",
+          +[](Scene& s) { return &s.push.speed; }),
+      key("push", "z_max", "d",
+          "highest plate position; < container.height",
+          +[](Scene& s) { return &s.push.z_max; }, at_least(0)),
+      // [walls]
+      key("walls", "mu", "",
+          "Coulomb friction coefficient of the side walls",
+          +[](Scene& s) { return &s.walls.mu; }, at_least(0)),
+      key("walls", "base_mu", "",
+          "Coulomb friction coefficient of the base and the plate",
+          +[](Scene& s) { return &s.walls.base_mu; }, at_least(0)),
+      // [numerics]
+      key("numerics", "cfl", "",
+          "safety factor: dt = cfl * h / (c_p + |u|max)",
+          +[](Scene& s) { return &s.numerics.cfl; }, above(0), at_most(1)),
+      key("numerics", "dt", "tau",
+          "forced time step (0: from the CFL limits)",
+          +[](Scene& s) { return &s.numerics.dt; }, at_least(0)),
+      key("numerics", "reinit_every", "steps",
+          "level-set fast-marching reinitialisation interval",
+          +[](Scene& s) { return &s.numerics.reinit_every; }, at_least(1)),
+      key("numerics", "hourglass", "",
+          "hourglass damping fraction per step",
+          +[](Scene& s) { return &s.numerics.hourglass; }, at_least(0), at_most(0.5)),
+      key("numerics", "relax_tolerance", "",
+          "initial equilibrium: bulk |div sigma + rho g| / (rho g) to reach",
+          +[](Scene& s) { return &s.numerics.relax_tolerance; }, above(0)),
+      key("numerics", "relax_max_steps", "steps",
+          "give up on the initial equilibrium after this many steps",
+          +[](Scene& s) { return &s.numerics.relax_max_steps; }, at_least(1)),
+      key("numerics", "max_speed_factor", "",
+          "a speed above this times c_p is reported as an instability",
+          +[](Scene& s) { return &s.numerics.max_speed_factor; }, above(0)),
+      // [physics]
+      key("physics", "gravity", "d/tau^2",
+          "gravity along -z",
+          +[](Scene& s) { return &s.physics.gravity; }, at_least(0)),
+  };
+}
+
+std::string bound_text(double v) { return fmt::format("{}", v); }
+
+}  // namespace
+
+std::string_view kind_name(KeyKind kind) {
+  switch (kind) {
+    case KeyKind::Real: return "a number";
+    case KeyKind::Integer: return "an integer";
+    case KeyKind::Boolean: return "a boolean (true or false)";
+    case KeyKind::String: return "a string";
+    case KeyKind::Profile: return "an array of [z, phi] pairs";
+  }
+  return "?";
+}
+
+std::string SceneKey::full_name() const { return fmt::format("{}.{}", section, name); }
+
+std::string SceneKey::range_text() const {
+  if (lo && hi)
+    return fmt::format("in {}{}, {}{}", lo->inclusive ? '[' : '(', bound_text(lo->value),
+                       bound_text(hi->value), hi->inclusive ? ']' : ')');
+  if (lo) return fmt::format("{} {}", lo->inclusive ? ">=" : ">", bound_text(lo->value));
+  if (hi) return fmt::format("{} {}", hi->inclusive ? "<=" : "<", bound_text(hi->value));
+  return "";
+}
+
+bool SceneKey::in_range(double v) const {
+  if (std::isnan(v)) return !lo && !hi;
+  if (lo && (lo->inclusive ? v < lo->value : v <= lo->value)) return false;
+  if (hi && (hi->inclusive ? v > hi->value : v >= hi->value)) return false;
+  return true;
+}
+
+const std::vector<SceneKey>& scene_keys() {
+  static const std::vector<SceneKey> keys = make_keys();
+  return keys;
+}
+
+const std::vector<std::string_view>& scene_sections() {
+  static const std::vector<std::string_view> sections = [] {
+    std::vector<std::string_view> out;
+    for (const auto& k : scene_keys())
+      if (out.empty() || out.back() != k.section) out.push_back(k.section);
+    return out;
+  }();
+  return sections;
+}
+
+const SceneKey* find_scene_key(std::string_view section, std::string_view name) {
+  for (const auto& k : scene_keys())
+    if (k.section == section && k.name == name) return &k;
+  return nullptr;
+}
+
+}  // namespace granflow

@@ -1,0 +1,11 @@
+# granflow tests, all under ctest with GoogleTest:
+#   unit/         fast tests of single parts (scene files, session writer, CLI pieces)
+#   integration/  the real build/bin/granflow run as a child process
+#   physics/      verification of the continuum model (built when present)
+include(GoogleTest)
+
+add_subdirectory(support)
+add_subdirectory(unit)
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/physics/CMakeLists.txt)
+  add_subdirectory(physics)
+endif()

@@ -1,0 +1,51 @@
+// expect_same_scene: compares two Scenes member by member (all but `source`),
+// listing each member by hand so the check does not depend on scene_keys().
+#pragma once
+
+#include <gtest/gtest.h>
+
+#include "model/scene.hh"
+
+namespace granflow::test {
+
+inline void expect_same_scene(const Scene& a, const Scene& b) {
+  EXPECT_EQ(a.name, b.name);
+  EXPECT_EQ(a.container.width, b.container.width);
+  EXPECT_EQ(a.container.depth, b.container.depth);
+  EXPECT_EQ(a.container.height, b.container.height);
+  EXPECT_EQ(a.grid.h, b.grid.h);
+  EXPECT_EQ(a.grid.y_layers, b.grid.y_layers);
+  EXPECT_EQ(a.material.fill_height, b.material.fill_height);
+  EXPECT_EQ(a.material.phi, b.material.phi);
+  EXPECT_EQ(a.material.phi_profile, b.material.phi_profile);
+  EXPECT_EQ(a.material.bulk_modulus, b.material.bulk_modulus);
+  EXPECT_EQ(a.material.shear_modulus, b.material.shear_modulus);
+  EXPECT_EQ(a.yield.mu_0, b.yield.mu_0);
+  EXPECT_EQ(a.yield.beta, b.yield.beta);
+  EXPECT_EQ(a.yield.phi_0, b.yield.phi_0);
+  EXPECT_EQ(a.yield.mu_min, b.yield.mu_min);
+  EXPECT_EQ(a.yield.mu_max, b.yield.mu_max);
+  EXPECT_EQ(a.yield.phi_sep, b.yield.phi_sep);
+  EXPECT_EQ(a.yield.rate_dependent, b.yield.rate_dependent);
+  EXPECT_EQ(a.yield.mu_2, b.yield.mu_2);
+  EXPECT_EQ(a.yield.inertial_i0, b.yield.inertial_i0);
+  EXPECT_EQ(a.orifice.center, b.orifice.center);
+  EXPECT_EQ(a.orifice.width, b.orifice.width);
+  EXPECT_EQ(a.orifice.open, b.orifice.open);
+  EXPECT_EQ(a.push.x_min, b.push.x_min);
+  EXPECT_EQ(a.push.x_max, b.push.x_max);
+  EXPECT_EQ(a.push.speed, b.push.speed);
+  EXPECT_EQ(a.push.z_max, b.push.z_max);
+  EXPECT_EQ(a.walls.mu, b.walls.mu);
+  EXPECT_EQ(a.walls.base_mu, b.walls.base_mu);
+  EXPECT_EQ(a.numerics.cfl, b.numerics.cfl);
+  EXPECT_EQ(a.numerics.dt, b.numerics.dt);
+  EXPECT_EQ(a.numerics.reinit_every, b.numerics.reinit_every);
+  EXPECT_EQ(a.numerics.hourglass, b.numerics.hourglass);
+  EXPECT_EQ(a.numerics.relax_tolerance, b.numerics.relax_tolerance);
+  EXPECT_EQ(a.numerics.relax_max_steps, b.numerics.relax_max_steps);
+  EXPECT_EQ(a.numerics.max_speed_factor, b.numerics.max_speed_factor);
+  EXPECT_EQ(a.physics.gravity, b.physics.gravity);
+}
+
+}  // namespace granflow::test
