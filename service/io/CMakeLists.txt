@@ -1,9 +1,11 @@
-# granflow_io: scene files (TOML) and HDF5 session files (to come).
+# granflow_io: scene files (TOML) and HDF5 session files.
 add_library(granflow_io STATIC
   scene_keys.cc
   scene_overrides.cc
   scene_file.cc
-  scene_toml.cc)
+  scene_toml.cc
+  hdf5_errors.cc
+  session_writer.cc)
 target_include_directories(granflow_io PUBLIC ${CMAKE_SOURCE_DIR}/service)
 target_link_libraries(granflow_io
-  PUBLIC granflow_model tomlplusplus::tomlplusplus fmt::fmt)
+  PUBLIC granflow_model tomlplusplus::tomlplusplus HDF5::HDF5 fmt::fmt)

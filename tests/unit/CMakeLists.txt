@@ -4,7 +4,8 @@ find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_executable(granflow_unit_tests
   scene_validation_test.cc
   scene_overrides_test.cc
-  scene_round_trip_test.cc)
+  scene_round_trip_test.cc
+  session_writer_test.cc)
 target_compile_definitions(granflow_unit_tests PRIVATE
   GRANFLOW_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
   PYTHON3="${Python3_EXECUTABLE}")

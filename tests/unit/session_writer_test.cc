@@ -1,0 +1,184 @@
+// SessionWriter: the HDF5 layout of docs/session.md, read back with the plain
+// HDF5 API; values land where [T][nz][ny][nx][c] says; a killed writer leaves a
+// readable file; HDF5 failures are quiet OutputErrors naming the file.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <vector>
+
+#include "io/session_writer.hh"
+#include "model/errors.hh"
+#include "support/h5_read.hh"
+#include "support/temp_dir.hh"
+
+namespace granflow {
+namespace {
+
+Grid small_grid() {
+  Grid g;
+  g.nx = 4;
+  g.ny = 2;
+  g.nz = 3;
+  g.h = 2.5;
+  g.hy = 1.25;
+  return g;
+}
+
+/// Distinct, recognisable values: component c of cell n in frame f.
+double value(int f, size_t n, int c, int field) { return field * 1000 + f * 100 + n + 0.1 * c; }
+
+struct Fields {
+  std::vector<double> phi, velocity, stress, surface;
+};
+
+Fields make_fields(const Grid& g, int f) {
+  Fields x;
+  for (size_t n = 0; n < g.cells(); ++n) {
+    x.phi.push_back(value(f, n, 0, 1));
+    x.surface.push_back(value(f, n, 0, 4));
+    for (int c = 0; c < 3; ++c) x.velocity.push_back(value(f, n, c, 2));
+    for (int c = 0; c < 6; ++c) x.stress.push_back(value(f, n, c, 3));
+  }
+  return x;
+}
+
+void append(SessionWriter& w, const Grid& g, int f) {
+  const Fields x = make_fields(g, f);
+  w.append({.time = 0.25 * f, .step = 1000L * f + 7, .phi = x.phi, .velocity = x.velocity, .stress = x.stress,
+            .surface = x.surface});
+}
+
+TEST(SessionWriter, LayoutShapesAndValues) {
+  test::TempDir tmp;
+  const std::string path = tmp.file("s.h5");
+  const Grid g = small_grid();
+  {
+    SessionWriter w(path, g, "[scene]\nname = \"t\"\n");
+    for (int f = 0; f < 3; ++f) append(w, g, f);
+    EXPECT_EQ(w.frames(), 3);
+  }
+
+  H5::H5File file(path, H5F_ACC_RDONLY);
+  EXPECT_EQ(test::string_attr(file, "format"), "granflow-session");
+  EXPECT_EQ(test::string_attr(file.openGroup("/scene"), "toml"), "[scene]\nname = \"t\"\n");
+  H5::Group grid = file.openGroup("/grid");
+  EXPECT_EQ(test::int_attr(grid, "nx"), 4);
+  EXPECT_EQ(test::int_attr(grid, "ny"), 2);
+  EXPECT_EQ(test::int_attr(grid, "nz"), 3);
+  EXPECT_EQ(test::double_attr(grid, "h"), std::vector<double>{2.5});
+  EXPECT_EQ(test::double_attr(grid, "hy"), std::vector<double>{1.25});
+  EXPECT_EQ(test::double_attr(grid, "origin"), (std::vector<double>{0, 0, 0}));
+  EXPECT_EQ(grid.openAttribute("nx").getTypeClass(), H5T_INTEGER);
+
+  const H5::DataSet time = file.openDataSet("/frames/time"), step = file.openDataSet("/frames/step");
+  EXPECT_EQ(test::dims(time), std::vector<hsize_t>{3});
+  EXPECT_EQ(test::read_all(time), (std::vector<double>{0, 0.25, 0.5}));
+  EXPECT_EQ(time.getDataType().getSize(), 8u);
+  EXPECT_EQ(time.getTypeClass(), H5T_FLOAT);
+  EXPECT_EQ(test::read_all(step), (std::vector<double>{7, 1007, 2007}));
+  EXPECT_EQ(step.getTypeClass(), H5T_INTEGER);
+  EXPECT_EQ(step.getDataType().getSize(), 8u);
+
+  struct Expect {
+    const char* name;
+    int components;  // 0: scalar field, no last dimension
+    int field;
+  };
+  for (const Expect& e : {Expect{"phi", 0, 1}, Expect{"velocity", 3, 2}, Expect{"stress", 6, 3},
+                          Expect{"surface", 0, 4}}) {
+    SCOPED_TRACE(e.name);
+    const H5::DataSet ds = file.openDataSet(std::string("/frames/") + e.name);
+    std::vector<hsize_t> shape{3, 3, 2, 4}, chunk{1, 3, 2, 4}, maxd{H5S_UNLIMITED, 3, 2, 4};
+    if (e.components) {
+      shape.push_back(e.components);
+      chunk.push_back(e.components);
+      maxd.push_back(e.components);
+    }
+    EXPECT_EQ(test::dims(ds), shape);
+    EXPECT_EQ(test::chunk_dims(ds), chunk);
+    EXPECT_EQ(test::max_dims(ds), maxd);
+    EXPECT_TRUE(test::has_deflate(ds));
+    EXPECT_EQ(ds.getTypeClass(), H5T_FLOAT);
+    EXPECT_EQ(ds.getDataType().getSize(), 4u);
+
+    // Walk the C-order index [f][k][j][i][c] and compare with the cell g.cell(i, j, k).
+    const std::vector<double> v = test::read_all(ds);
+    const int nc = e.components ? e.components : 1;
+    size_t at = 0;
+    for (int f = 0; f < 3; ++f)
+      for (int k = 0; k < g.nz; ++k)
+        for (int j = 0; j < g.ny; ++j)
+          for (int i = 0; i < g.nx; ++i)
+            for (int c = 0; c < nc; ++c, ++at)
+              ASSERT_FLOAT_EQ(v[at], static_cast<float>(value(f, g.cell(i, j, k), c, e.field)))
+                  << "f " << f << " cell " << i << "," << j << "," << k << " c " << c;
+  }
+}
+
+TEST(SessionWriter, EmptySessionIsReadable) {
+  test::TempDir tmp;
+  const std::string path = tmp.file("empty.h5");
+  SessionWriter(path, small_grid(), "");
+  H5::H5File file(path, H5F_ACC_RDONLY);
+  EXPECT_EQ(test::dims(file.openDataSet("/frames/phi")), (std::vector<hsize_t>{0, 3, 2, 4}));
+}
+
+TEST(SessionWriter, KilledWriterLeavesTheFlushedFrames) {
+  test::TempDir tmp;
+  const std::string path = tmp.file("killed.h5");
+  const Grid g = small_grid();
+  const pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    SessionWriter w(path, g, "x");
+    append(w, g, 0);
+    append(w, g, 1);
+    raise(SIGKILL);  // no close, no destructors
+    _exit(0);
+  }
+  int status = 0;
+  ASSERT_EQ(waitpid(pid, &status, 0), pid);
+  ASSERT_TRUE(WIFSIGNALED(status));
+
+  H5::H5File file(path, H5F_ACC_RDONLY);
+  EXPECT_EQ(test::read_all(file.openDataSet("/frames/time")), (std::vector<double>{0, 0.25}));
+  const std::vector<double> phi = test::read_all(file.openDataSet("/frames/phi"));
+  ASSERT_EQ(phi.size(), 2 * g.cells());
+  EXPECT_FLOAT_EQ(phi.back(), static_cast<float>(value(1, g.cells() - 1, 0, 1)));
+}
+
+TEST(SessionWriter, ErrorsAreQuietOutputErrorsNamingThePath) {
+  testing::internal::CaptureStderr();
+  try {
+    SessionWriter("/nonexistent-dir/s.h5", small_grid(), "");
+    ADD_FAILURE() << "no error";
+  } catch (const OutputError& e) {
+    const std::string msg = e.what();
+    EXPECT_EQ(msg.rfind("/nonexistent-dir/s.h5: ", 0), 0u) << msg;
+    EXPECT_NE(msg.find("No such file"), std::string::npos) << msg;
+  }
+  EXPECT_EQ(testing::internal::GetCapturedStderr(), "");  // HDF5 printed nothing itself
+}
+
+TEST(SessionWriter, WrongFieldSizeIsAProgramError) {
+  test::TempDir tmp;
+  SessionWriter w(tmp.file("s.h5"), small_grid(), "");
+  const std::vector<double> short_field(3);
+  EXPECT_THROW(w.append({.phi = short_field, .velocity = {}, .stress = {}, .surface = {}}), std::logic_error);
+  EXPECT_EQ(w.frames(), 0);
+}
+
+TEST(SessionWriter, AppendAfterCloseIsAProgramError) {
+  test::TempDir tmp;
+  const Grid g = small_grid();
+  SessionWriter w(tmp.file("s.h5"), g, "");
+  w.close();
+  w.close();  // idempotent
+  EXPECT_THROW(append(w, g, 0), std::logic_error);
+}
+
+}  // namespace
+}  // namespace granflow
