@@ -84,12 +84,19 @@ void Boundaries::constrain(ContinuumState& state) const {
         Eigen::Vector3d u(v[0], v[1], v[2]);
         if (i == 0) apply_wall(u, out_left, at_rest, 1.0, walls_.mu);
         if (i == grid_.nx) apply_wall(u, out_right, at_rest, 1.0, walls_.mu);
-        const bool in_plate = plate_cover[i] > 0 && grid_.node_z(k) <= state.plate_height + plate_tolerance;
+        const double above_plate = grid_.node_z(k) - state.plate_height;  // d
+        const bool in_plate = plate_cover[i] > 0 && above_plate <= plate_tolerance;
         if (in_plate && state.plate_height > 0) {
-          apply_wall(u, out_down, plate_velocity, plate_cover[i], walls_.base_mu);
-          if (k == 0) apply_wall(u, out_down, at_rest, (1.0 - plate_cover[i]) * base_closed[i], walls_.base_mu);
-        } else if (k == 0) {
-          apply_wall(u, out_down, at_rest, base_closed[i], walls_.base_mu);
+          // Inside the plate (its top and its side faces included) a node moves
+          // with it: the material beside the plate slides along a rigid face.
+          u = plate_velocity;
+        } else {
+          if (k == 0) apply_wall(u, out_down, at_rest, base_closed[i], walls_.base_mu);
+          // The plate face lies between nodes: the first node above it follows
+          // the plate in proportion to how near the face is, so the material
+          // between them is squeezed out smoothly as the plate rises.
+          if (plate_cover[i] > 0 && state.plate_height > 0 && above_plate < grid_.h)
+            apply_wall(u, out_down, plate_velocity, plate_cover[i] * (1.0 - above_plate / grid_.h), walls_.base_mu);
         }
         v[0] = u.x();
         v[1] = u.y();

@@ -76,6 +76,7 @@ ContinuumSolver::ContinuumSolver(const Scene& scene)
         state_.level_set[c] = grid_.cell_z(k) - scene.material.fill_height;
       }
   mass_floor_ = 1e-9 * kSolidDensity * grid_.cell_volume();
+  update_solid_fraction();
   recompute_fill();
   update_time_step();
 }
@@ -114,14 +115,15 @@ bool ContinuumSolver::carries_stress(size_t c) const {
   return state_.fill[c] > 0.0 && state_.phi[c] >= scene_.yield.phi_sep;
 }
 
-void ContinuumSolver::recompute_fill() {
-  if (boundaries_.has_plate())
-    for (int k = 0; k < grid_.nz; ++k)
-      for (int j = 0; j < grid_.ny; ++j)
-        for (int i = 0; i < grid_.nx; ++i)
-          solid_fraction_[grid_.cell(i, j, k)] = boundaries_.cell_solid_fraction(i, k, state_.plate_height);
-  fill_from_level_set(grid_, state_.level_set, solid_fraction_, state_.fill);
+void ContinuumSolver::update_solid_fraction() {
+  if (!boundaries_.has_plate()) return;
+  for (int k = 0; k < grid_.nz; ++k)
+    for (int j = 0; j < grid_.ny; ++j)
+      for (int i = 0; i < grid_.nx; ++i)
+        solid_fraction_[grid_.cell(i, j, k)] = boundaries_.cell_solid_fraction(i, k, state_.plate_height);
 }
+
+void ContinuumSolver::recompute_fill() { fill_from_level_set(grid_, state_.level_set, solid_fraction_, state_.fill); }
 
 void ContinuumSolver::compute_node_mass() {
   std::fill(state_.node_mass.begin(), state_.node_mass.end(), 0.0);
@@ -332,13 +334,16 @@ void ContinuumSolver::update_stress(bool frozen) {
 void ContinuumSolver::transport() {
   const Grid& g = grid_;
   const double dt = state_.dt;
-  const double volume = advect_phi(g, state_.velocity, state_.fill, dt,
-                                   [this](int i) { return boundaries_.face_open_fraction(state_, i); }, state_.phi);
-  state_.discharged_mass += kSolidDensity * volume;
-  for (double& p : state_.phi) p = std::clamp(p, 0.0, kPhiMax);
+  const std::vector<double> level_set_before = state_.level_set, fill_before = state_.fill,
+                            plate_before = solid_fraction_;
+  // The surface and the plate move first; phi then follows the solid volume.
   advect_upwind(g, cell_velocities(g, state_.velocity), dt, 1, state_.level_set, [](size_t) { return true; });
   if ((state_.step + 1) % scene_.numerics.reinit_every == 0) reinitialize_level_set(g, state_.level_set);
+  update_solid_fraction();
   recompute_fill();
+  const PhiTransportInput input{level_set_before, fill_before, state_.fill, plate_before, solid_fraction_, dt, kPhiMax,
+                                [this](int i) { return boundaries_.face_open_fraction(state_, i); }};
+  state_.discharged_mass += kSolidDensity * advect_phi(g, state_.velocity, input, state_.phi);
 }
 
 void ContinuumSolver::check_solution() const {

@@ -113,7 +113,10 @@ class ContinuumSolver {
  private:
   /// Cell c carries stress: holds material that is connected (phi >= phi_sep).
   bool carries_stress(size_t c) const;
+  /// Fill of every cell from the level set and the plate (solid_fraction_).
   void recompute_fill();
+  /// solid_fraction_ for the current plate height.
+  void update_solid_fraction();
   void compute_node_mass();
   /// Removes the fraction numerics.hourglass of each free node's velocity that
   /// departs from the linear field of its cells (mass-weighted): the spurious

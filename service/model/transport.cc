@@ -1,5 +1,7 @@
 #include "transport.hh"
 
+#include <algorithm>
+
 #include "discrete_operators.hh"
 
 namespace granflow {
@@ -48,8 +50,8 @@ void advect_upwind(const Grid& g, const std::vector<double>& cell_velocity, doub
       }
 }
 
-double advect_phi(const Grid& g, const std::vector<double>& node_velocity, const std::vector<double>& fill,
-                  double dt, const std::function<double(int)>& open_fraction, std::vector<double>& phi) {
+double advect_phi(const Grid& g, const std::vector<double>& node_velocity, const PhiTransportInput& in,
+                  std::vector<double>& phi) {
   const std::vector<double> old = phi;
   auto node_u = [&](int i, int j, int k, int comp) { return node_velocity[3 * g.node(i, j, k) + comp]; };
   // Face-normal velocity: mean of the 4 nodes of the face.
@@ -62,15 +64,20 @@ double advect_phi(const Grid& g, const std::vector<double>& node_velocity, const
   auto uy_face = [&](int i, int j, int k) {  // y-face at y = j hy
     return 0.25 * (node_u(i, j, k, 1) + node_u(i + 1, j, k, 1) + node_u(i, j, k + 1, 1) + node_u(i + 1, j, k + 1, 1));
   };
-  const double ax = g.hy * g.h, ay = g.h * g.h, az = g.h * g.hy, volume = g.cell_volume();
+  // Wetted part of a face: the fill formula of level_set.hh at the face.
+  auto wetted = [&](size_t a, size_t b) {
+    return std::clamp(0.5 - 0.5 * (in.level_set[a] + in.level_set[b]) / g.h, 0.0, 1.0);
+  };
+  const double ax = g.hy * g.h, ay = g.h * g.h, az = g.h * g.hy, volume = g.cell_volume(), dt = in.dt;
   double discharged = 0.0;
-  // Net outflow of each cell's phi volume, accumulated face by face.
+  // Net outflow of solid volume from each cell, accumulated face by face, d^3.
   std::vector<double> outflow(g.cells(), 0.0);
-  auto flux = [&](size_t from_low, size_t to_high, double u, double area) {
-    const double upwind = u > 0 ? old[from_low] : old[to_high];
-    const double f = u * upwind * area * dt;  // volume moving low -> high
-    outflow[from_low] += f;
-    outflow[to_high] -= f;
+  auto flux = [&](size_t low, size_t high, double u, double area) {
+    if (in.plate_before[low] >= 1.0 || in.plate_before[high] >= 1.0) return;  // a face of the solid plate
+    const double upwind = u > 0 ? old[low] : old[high];
+    const double f = u * upwind * wetted(low, high) * area * dt;  // volume moving low -> high
+    outflow[low] += f;
+    outflow[high] -= f;
   };
   for (int k = 0; k < g.nz; ++k)
     for (int j = 0; j < g.ny; ++j)
@@ -79,21 +86,36 @@ double advect_phi(const Grid& g, const std::vector<double>& node_velocity, const
         if (i + 1 < g.nx) flux(c, g.cell(i + 1, j, k), ux_face(i + 1, j, k), ax);
         if (k + 1 < g.nz) flux(c, g.cell(i, j, k + 1), uz_face(i, j, k + 1), az);
         if (g.ny > 1) flux(c, g.cell(i, g.wrap_y(j + 1), k), uy_face(i, j + 1, k), ay);
-        if (k == 0) {  // base: outward only, through the open part
-          const double u = uz_face(i, j, 0);
-          const double open = open_fraction(i);
+        if (k == 0) {  // base: outward only, through the open part of the slot
+          const double u = uz_face(i, j, 0), open = in.orifice_open(i);
           if (u < 0 && open > 0) {
-            const double f = -u * old[c] * az * open * dt;
+            const double f = -u * old[c] * in.fill_before[c] * az * open * dt;
             outflow[c] += f;
-            discharged += f * fill[c];
+            discharged += f;
           }
         }
         if (k + 1 == g.nz) {  // top: material may leave, nothing enters
           const double u = uz_face(i, j, g.nz);
-          if (u > 0) outflow[c] += u * old[c] * az * dt;
+          if (u > 0) outflow[c] += u * old[c] * in.fill_before[c] * az * dt;
         }
       }
-  for (size_t c = 0; c < g.cells(); ++c) phi[c] = old[c] - outflow[c] / volume;
+  // Solid volume per cell after the fluxes, in units of V. Where the plate
+  // squeezes a cell faster than the fluxes empty it (it closes the cell, or
+  // packs it past phi_max), the excess moves to the cell above.
+  std::vector<double> solid(g.cells());
+  for (size_t c = 0; c < g.cells(); ++c) solid[c] = old[c] * in.fill_before[c] - outflow[c] / volume;
+  for (int k = 0; k < g.nz; ++k)
+    for (int j = 0; j < g.ny; ++j)
+      for (int i = 0; i < g.nx; ++i) {
+        const size_t c = g.cell(i, j, k);
+        const double room = in.phi_max * in.fill_after[c];
+        const bool squeezed = in.plate_after[c] > in.plate_before[c];
+        if (solid[c] <= room || (!squeezed && in.fill_after[c] <= 1e-9)) continue;
+        if (k + 1 < g.nz) solid[g.cell(i, j, k + 1)] += solid[c] - room;
+        solid[c] = room;
+      }
+  for (size_t c = 0; c < g.cells(); ++c)
+    if (in.fill_after[c] > 1e-9) phi[c] = std::max(0.0, solid[c] / in.fill_after[c]);
   return discharged;
 }
 

@@ -22,12 +22,30 @@ std::vector<double> cell_velocities(const Grid& g, const std::vector<double>& no
 void advect_upwind(const Grid& g, const std::vector<double>& cell_velocity, double dt, int components,
                    std::vector<double>& field, const std::function<bool(size_t)>& active);
 
-/// Conservative upwind transport of phi over dt. Faces on the side walls carry
-/// no flux (their nodes have zero normal velocity); base faces carry flux only
-/// outward, weighted by open_fraction(i) of the face under column i; the top
-/// face lets material out. Returns the volume of solid that left through the
-/// base, d^3 (sum of phi fill |u_z| area dt), so mass = rho_s * that.
-double advect_phi(const Grid& g, const std::vector<double>& node_velocity, const std::vector<double>& fill,
-                  double dt, const std::function<double(int)>& open_fraction, std::vector<double>& phi);
+/// What advect_phi needs besides the velocity: per cell, before and after
+/// this step's level-set advection and plate move.
+struct PhiTransportInput {
+  const std::vector<double>& level_set;     ///< before the step, d
+  const std::vector<double>& fill_before;   ///< material fraction of each cell before
+  const std::vector<double>& fill_after;    ///< and after
+  const std::vector<double>& plate_before;  ///< fraction of each cell inside the plate before
+  const std::vector<double>& plate_after;   ///< and after
+  double dt;                                ///< tau
+  double phi_max;                           ///< densest packing a cell may hold
+  std::function<double(int)> orifice_open;  ///< open part of the base face under column i
+};
+
+/// Conservative transport of the solid volume phi * fill * V over dt, then
+/// phi = solid / (fill_after V): mass moves only across faces and out of the
+/// orifice, whatever the level set does. A face carries u A dt times the
+/// upwind phi and its wetted part (the fill formula at the face, so nothing
+/// crosses the free surface into empty cells); faces of cells wholly inside the
+/// plate carry nothing, and where the plate squeezes a cell faster than the
+/// fluxes empty it the excess moves to the cell above. Side-wall faces carry
+/// no flux (zero normal velocity); base faces only outward through the open
+/// slot; the top lets material out. Returns the solid volume that left through
+/// the base, d^3 (mass = rho_s times it).
+double advect_phi(const Grid& g, const std::vector<double>& node_velocity, const PhiTransportInput& input,
+                  std::vector<double>& phi);
 
 }  // namespace granflow

@@ -36,6 +36,19 @@ TEST(Orifice, FluxGrowsWithWidth) {
   EXPECT_GT(out[2], out[1] * 1.01);
 }
 
+TEST(Orifice, MassInTheSiloPlusDischargedIsConserved) {
+  ContinuumSolver solver(pile(6.0));
+  const double initial = solver.total_mass();
+  const double out = discharge(solver);
+  const double balance = (solver.total_mass() + out) / initial - 1;
+  std::printf("initial %.2f m, in the silo %.2f, discharged %.2f: balance error %+.3e\n", initial, solver.total_mass(),
+              out, balance);
+  EXPECT_GT(out, 0.0);
+  // The level set is not conservative: the solid volume is moved conservatively,
+  // but what the moving surface uncovers or covers between steps is not.
+  EXPECT_LT(std::abs(balance), 0.005);
+}
+
 TEST(Orifice, ClosingBringsThePileToRest) {
   ContinuumSolver solver(pile(6.0));
   const double leaving = discharge(solver);
