@@ -6,6 +6,7 @@ include(GoogleTest)
 
 add_subdirectory(support)
 add_subdirectory(unit)
+add_subdirectory(integration)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/physics/CMakeLists.txt)
   add_subdirectory(physics)
 endif()

@@ -5,9 +5,11 @@ add_executable(granflow_unit_tests
   scene_validation_test.cc
   scene_overrides_test.cc
   scene_round_trip_test.cc
-  session_writer_test.cc)
+  session_writer_test.cc
+  progress_test.cc
+  summary_json_test.cc)
 target_compile_definitions(granflow_unit_tests PRIVATE
   GRANFLOW_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
   PYTHON3="${Python3_EXECUTABLE}")
-target_link_libraries(granflow_unit_tests PRIVATE granflow_io granflow_test_support GTest::gtest_main)
+target_link_libraries(granflow_unit_tests PRIVATE granflow_cli granflow_io granflow_test_support GTest::gtest_main)
 gtest_discover_tests(granflow_unit_tests DISCOVERY_MODE PRE_TEST PROPERTIES TIMEOUT 60 LABELS unit)

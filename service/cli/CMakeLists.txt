@@ -1,0 +1,14 @@
+# granflow: the headless batch runner. granflow_cli holds everything but main()
+# so the unit tests can reach the progress and summary code.
+add_library(granflow_cli STATIC
+  logging.cc
+  progress.cc
+  summary_json.cc
+  run_command.cc
+  scene_command.cc)
+target_include_directories(granflow_cli PUBLIC ${CMAKE_SOURCE_DIR}/service)
+target_link_libraries(granflow_cli PUBLIC granflow_io granflow_model spdlog::spdlog CLI11::CLI11 fmt::fmt)
+
+add_executable(granflow main.cc)
+target_compile_definitions(granflow PRIVATE GRANFLOW_VERSION="${PROJECT_VERSION}")
+target_link_libraries(granflow PRIVATE granflow_cli)

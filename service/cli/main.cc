@@ -1,0 +1,78 @@
+// granflow: headless batch runs of the granular-flow model.
+//
+// Subcommands: run (a headless batch run), scene (validate and print a scene).
+//
+// Example run (the drainage seed scene for 20 tau, a narrower orifice, recorded):
+//   build/bin/granflow run config/silo_seed.toml --duration 20 --set orifice.width=6.5
+//       --out silo_seed.h5 --summary-json silo_seed.json     (one line)
+//   h5ls -r silo_seed.h5
+//
+// Errors are exceptions caught once here and mapped to sysexits codes
+// (model/errors.hh): 64 usage, 65 bad data file, 70 numerical failure, 74 output,
+// 78 config; 128 + signal if interrupted.
+#include <cstdio>
+#include <exception>
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
+#include <sstream>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "cli/logging.hh"
+#include "cli/run_command.hh"
+#include "cli/scene_command.hh"
+#include "model/errors.hh"
+
+namespace {
+
+/// Logs each line of an error message (a scene can have several problems).
+void report(const std::exception& e) {
+  std::istringstream lines(e.what());
+  for (std::string line; std::getline(lines, line);) granflow::logger("cli")->error("{}", line);
+}
+
+/// Keeps freed heap memory for reuse instead of returning it to the system at
+/// once: zlib allocates and frees ~0.3 MB per compressed chunk, and trimming the
+/// heap each time made recording a frame 7x slower (page faults).
+void tune_allocator() {
+#if defined(__GLIBC__)
+  mallopt(M_TRIM_THRESHOLD, 64 << 20);
+  mallopt(M_TOP_PAD, 4 << 20);
+#endif
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  tune_allocator();
+  CLI::App app{"granflow: headless batch runs of the granflow granular-flow model (DEM units: d, tau)."};
+  app.set_version_flag("--version", GRANFLOW_VERSION);
+  app.require_subcommand(1);
+  app.footer("Run 'granflow SUBCOMMAND --help' for the options of a subcommand.");
+
+  granflow::RunOptions run;
+  CLI::App* run_cmd = granflow::add_run_command(app, run);
+  granflow::SceneOptions scene;
+  CLI::App* scene_cmd = granflow::add_scene_command(app, scene);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int rc = app.exit(e);  // prints help, the version, or the error
+    return rc == 0 ? 0 : 64;
+  }
+
+  try {
+    if (run_cmd->parsed()) return granflow::run_command(run);
+    if (scene_cmd->parsed()) return granflow::scene_command(scene);
+    return 64;
+  } catch (const granflow::Interrupted& e) {
+    report(e);
+    return 128 + e.signal;
+  } catch (const std::exception& e) {
+    report(e);
+    return granflow::exit_code(e);
+  }
+}

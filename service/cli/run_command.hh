@@ -1,0 +1,42 @@
+// `granflow run`: a headless batch run of one scene. Loads and validates the
+// scene (with --set overrides), builds the continuum solver, relaxes it to the
+// initial equilibrium, then steps to --duration, recording a frame every
+// --frame-every tau to the --out session file (frame 0 at t = 0), showing
+// progress, and finally writes the --summary-json.
+#pragma once
+
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+namespace granflow {
+
+/// Options of `granflow run` (defaults as shown by --help).
+struct RunOptions {
+  std::string scene;               ///< scene file (TOML)
+  double duration = 10.0;          ///< sim time to run to, tau
+  std::vector<std::string> sets;   ///< --set section.key=value overrides, in order
+  std::string out;                 ///< session file (HDF5); empty: record nothing
+  double frame_every = 0.1;        ///< sim time between recorded frames, tau
+  std::string summary_json;        ///< summary file; empty: none
+  bool quiet = false;              ///< no progress output; log level warn unless --log-level
+  std::string log_level = "info";  ///< spdlog level name
+  bool log_level_given = false;    ///< --log-level was on the command line
+};
+
+/// The run was stopped by a signal (SIGINT, SIGTERM); exit 128 + signal.
+struct Interrupted : std::runtime_error {
+  explicit Interrupted(int sig);
+  int signal;  ///< the signal number
+};
+
+/// Adds the `run` subcommand to `app`, filling `options` when parsed.
+CLI::App* add_run_command(CLI::App& app, RunOptions& options);
+
+/// Runs it. Returns 0; failures are exceptions (model/errors.hh, Interrupted),
+/// after the summary JSON (if asked for) has been written with the error as status.
+int run_command(const RunOptions& options);
+
+}  // namespace granflow
