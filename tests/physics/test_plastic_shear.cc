@@ -13,13 +13,13 @@ struct ShearResult {
   double p, tau_bar, sxz;
 };
 
-ShearResult shear_patch(double strain, double phi) {
+ShearResult shear_patch(double strain, double phi, double rate = 0.05, bool rate_dependent = false) {
   Scene s = test::patch(4, 4, 1.0);
   s.material.phi = phi;
   s.yield = YieldParams{};  // the default, phi-dependent Drucker-Prager law
+  s.yield.rate_dependent = rate_dependent;
   ContinuumSolver solver(s);
   test::set_uniform_stress(solver, -10.0 * Eigen::Matrix3d::Identity());
-  const double rate = 0.05;  // gamma_dot, 1/tau
   test::set_node_velocity(solver, [&](double, double, double z) { return Eigen::Vector3d(rate * (z - 2.0), 0, 0); });
   const int steps = 2000;
   solver.state().dt = strain / rate / steps;
@@ -45,6 +45,24 @@ TEST(PlasticShear, BelowYieldIsElasticWithShearModulus) {
   std::printf("sxz %.6f, G gamma %.6f\n", r.sxz, G * strain);
   EXPECT_NEAR(r.sxz / (G * strain), 1.0, 0.01);
   EXPECT_NEAR(r.p, 10.0, 1e-9);
+}
+
+TEST(PlasticShear, RateDependentFrictionFollowsMuOfI) {
+  // Simple shear u_x = rate z: gamma_dot = sqrt(2 D':D') = rate. At the rate
+  // where I = I_0, mu(I) lies halfway between mu_y and mu_2.
+  const YieldParams params;
+  const double p = 10.0;
+  const double rate_at_i0 = params.inertial_i0 * std::sqrt(p / kSolidDensity);
+  for (double factor : {0.1, 1.0, 10.0}) {
+    const double rate = factor * rate_at_i0;
+    const ShearResult r = shear_patch(0.5, 0.6, rate, true);
+    const double mu_y = YieldLaw(params).mu_y(0.6);
+    const double inertial = rate / std::sqrt(p / kSolidDensity);
+    const double expected = mu_y + (params.mu_2 - mu_y) / (params.inertial_i0 / inertial + 1);
+    std::printf("I %.3f: tau_bar/p %.6f, mu(I) %.6f\n", inertial, r.tau_bar / r.p, expected);
+    EXPECT_NEAR(r.tau_bar / r.p, expected, 1e-6);
+    if (factor == 1.0) EXPECT_NEAR(expected, 0.5 * (mu_y + params.mu_2), 1e-12);
+  }
 }
 
 }  // namespace

@@ -1,0 +1,5 @@
+# Benchmarks (run on demand, not under ctest): Google Benchmark.
+find_package(benchmark REQUIRED)
+add_executable(bench_continuum bench_continuum.cc)
+target_link_libraries(bench_continuum PRIVATE granflow_io granflow_model benchmark::benchmark)
+set_target_properties(bench_continuum PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)

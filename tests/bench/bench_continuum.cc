@@ -1,0 +1,42 @@
+// Benchmark of the continuum step on the shipped scenes: wall time per step,
+// per cell-step, and simulated tau per wall second (the real-time margin).
+// Not part of the default test suite; run
+//   build/tests/bench_continuum --benchmark_counters_tabular=true
+// from the repository root (it reads config/*.toml).
+#include <benchmark/benchmark.h>
+
+#include "io/scene_file.hh"
+#include "model/continuum_solver.hh"
+
+namespace granflow {
+namespace {
+
+/// Runs `scene` (relaxed first, outside the timing) in chunks of 1 tau.
+void run_scene(benchmark::State& state, const std::string& path, std::vector<std::string> overrides) {
+  const Scene scene = load_scene(path, overrides);
+  ContinuumSolver solver(scene);
+  solver.relax_to_equilibrium();
+  const long steps_before = solver.steps();
+  const double time_before = solver.time();
+  for (auto _ : state) solver.advance_to(solver.time() + 1.0);
+  const double steps = double(solver.steps() - steps_before);
+  const double cells = double(solver.grid().cells());
+  state.counters["cells"] = cells;
+  state.counters["steps"] = steps;
+  state.counters["tau_per_s"] = benchmark::Counter(solver.time() - time_before, benchmark::Counter::kIsRate);
+  state.counters["ns_per_cell_step"] =
+      benchmark::Counter(steps * cells * 1e-9, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+
+void BM_SiloSeed(benchmark::State& state) {
+  run_scene(state, "config/silo_seed.toml", {"grid.h=" + std::to_string(2.5 / double(state.range(0)))});
+}
+BENCHMARK(BM_SiloSeed)->Arg(1)->Arg(2)->Arg(4)->ArgName("refine")->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_PushSeed(benchmark::State& state) { run_scene(state, "config/push_seed.toml", {}); }
+BENCHMARK(BM_PushSeed)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+}  // namespace
+}  // namespace granflow
+
+BENCHMARK_MAIN();
