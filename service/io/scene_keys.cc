@@ -154,6 +154,9 @@ std::vector<SceneKey> make_keys() {
       key("numerics", "max_speed_factor", "",
           "a speed above this times c_p is reported as an instability",
           +[](Scene& s) { return &s.numerics.max_speed_factor; }, above(0)),
+      key("numerics", "elastic_damping", "",
+          "damping of elastic vibration: fraction of critical damping of the grid's fastest mode",
+          +[](Scene& s) { return &s.numerics.elastic_damping; }, at_least(0), at_most(0.9)),
       // [physics]
       key("physics", "gravity", "d/tau^2",
           "gravity along -z",

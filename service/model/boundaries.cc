@@ -15,7 +15,12 @@ Boundaries::Boundaries(const Grid& grid, const Scene& scene)
 double Boundaries::open_fraction(const ContinuumState& state, double x0, double x1) const {
   if (!state.orifice_open || x1 <= x0) return 0.0;
   const double half = 0.5 * state.orifice_width;
-  return overlap(x0, x1, orifice_.center - half, orifice_.center + half) / (x1 - x0);
+  const double slot0 = orifice_.center - half, slot1 = orifice_.center + half;
+  double open = overlap(x0, x1, slot0, slot1);
+  // A raised plate covers the part of the slot under it.
+  if (has_plate() && state.plate_height > 0)
+    open -= overlap(std::max(x0, slot0), std::min(x1, slot1), push_.x_min, push_.x_max);
+  return std::max(0.0, open) / (x1 - x0);
 }
 
 double Boundaries::node_open_fraction(const ContinuumState& state, int i) const {

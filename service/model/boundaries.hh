@@ -23,7 +23,8 @@ class Boundaries {
  public:
   Boundaries(const Grid& grid, const Scene& scene);
 
-  /// Fraction of the base interval [x0, x1] that lies over the open slot, 0..1.
+  /// Fraction of the base interval [x0, x1] that lies over the open slot and
+  /// not under a raised plate, 0..1.
   double open_fraction(const ContinuumState& state, double x0, double x1) const;
   /// Open fraction of the base around node column i (its half-cell each side).
   double node_open_fraction(const ContinuumState& state, int i) const;

@@ -57,7 +57,8 @@ ContinuumSolver::ContinuumSolver(const Scene& scene)
       boundaries_(grid_, scene),
       state_(grid_),
       solid_fraction_(grid_.cells(), 0.0) {
-  if (moduli_.bulk <= 0 || moduli_.shear <= 0) throw ConfigError("material moduli must be positive");
+  if (moduli_.bulk <= 0 || moduli_.shear <= 0)
+    throw ConfigError("material.bulk_modulus and material.shear_modulus must be > 0");
   phase_commands_ = timings_.phase("commands");
   phase_velocity_ = timings_.phase("velocity");
   phase_constraints_ = timings_.phase("constraints");
@@ -140,7 +141,9 @@ void ContinuumSolver::compute_node_mass() {
 
 // ---------------------------------------------------------------- time step
 
-void ContinuumSolver::update_time_step() {
+void ContinuumSolver::update_time_step() { update_time_step(scene_.numerics.dt > 0); }
+
+void ContinuumSolver::update_time_step(bool forced) {
   double phi_min = kPhiMax;
   bool any = false;
   for (size_t c = 0; c < grid_.cells(); ++c)
@@ -150,7 +153,7 @@ void ContinuumSolver::update_time_step() {
     }
   if (!any) phi_min = std::max(scene_.yield.phi_sep, 0.3);
   wave_speed_ = std::sqrt(moduli_.p_wave() / (kSolidDensity * phi_min));
-  if (scene_.numerics.dt > 0) {
+  if (forced) {
     state_.dt = scene_.numerics.dt;
     return;
   }
@@ -362,8 +365,9 @@ void ContinuumSolver::check_solution() const {
     if (speed > limit) {
       std::ostringstream s;
       s << "unstable: speed " << speed << " exceeds " << scene_.numerics.max_speed_factor
-        << " x the wave speed c_p = " << wave_speed_ << " at " << node_name(g, n)
-        << "; the time step is too large for h / c_p = " << g.h / wave_speed_;
+        << " x the wave speed c_p = " << wave_speed_ << " at " << node_name(g, n) << " (dt = " << state_.dt
+        << ", stable below about " << g.h / wave_speed_
+        << " = h / c_p; or a boundary, e.g. the plate, moves faster than the material can follow)";
       throw NumericalError(where(s.str()));
     }
   }
@@ -407,7 +411,7 @@ RelaxationReport ContinuumSolver::relax_to_equilibrium() {
   const double speed = state_.push_speed;
   state_.orifice_open = false;
   state_.push_speed = 0.0;
-  update_time_step();
+  update_time_step(false);  // the pseudo-time of the relaxation always takes the safe step
   // Damping of the slowest mode (vertical P mode of the fill, or lateral shear
   // across the width), about critical: velocity *= 1 - 2 omega_min dt per step.
   const double rho = kSolidDensity * scene_.material.phi;
@@ -441,12 +445,13 @@ RelaxationReport ContinuumSolver::relax_to_equilibrium() {
   return report;
 }
 
-void ContinuumSolver::step() {
+void ContinuumSolver::step(double max_dt) {
   {
     ScopedPhase phase(timings_, phase_commands_);
+    update_time_step();
+    state_.dt = std::min(state_.dt, max_dt);
     const double z = state_.plate_height + state_.push_speed * state_.dt;
     state_.plate_height = std::clamp(z, 0.0, scene_.push.z_max);
-    update_time_step();
   }
   {
     ScopedPhase phase(timings_, phase_velocity_);
@@ -473,7 +478,14 @@ void ContinuumSolver::step() {
 }
 
 void ContinuumSolver::advance_to(double t) {
-  while (state_.time < t - 1e-12 * std::max(1.0, std::abs(t))) step();
+  const double tolerance = 1e-12 * std::max(1.0, std::abs(t));
+  while (state_.time < t - tolerance) {
+    const double remaining = t - state_.time;
+    // Shorten the last step to land on t, or split the last two evenly so no
+    // sliver of a step is left.
+    step(remaining <= state_.dt ? remaining : remaining < 2 * state_.dt ? 0.5 * remaining : state_.dt);
+    if (t - state_.time <= tolerance) state_.time = t;
+  }
 }
 
 }  // namespace granflow

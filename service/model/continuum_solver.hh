@@ -11,6 +11,7 @@
 // set), checks; each a named, timed phase.
 #pragma once
 
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -46,11 +47,12 @@ class ContinuumSolver {
   RelaxationReport relax_to_equilibrium();
 
   /// One continuum step of size dt() (recomputed from the CFL limits each step
-  /// unless numerics.dt forces it). Throws NumericalError on a non-finite value
-  /// or an instability detected in the solution (message names step, time, cell).
-  void step();
+  /// unless numerics.dt forces it), at most max_dt. Throws NumericalError on a
+  /// non-finite value or an instability detected in the solution (message names
+  /// step, time, cell).
+  void step(double max_dt = std::numeric_limits<double>::infinity());
 
-  /// Steps until time() >= t (the last step is not shortened).
+  /// Steps until time() == t: the last steps are shortened to land on it.
   void advance_to(double t);
 
   // --- boundary commands (take effect at the next step) ---
@@ -103,7 +105,7 @@ class ContinuumSolver {
   void transport();
   /// Non-finite values or runaway velocity: throws NumericalError.
   void check_solution() const;
-  /// Recomputes dt from the CFL limits (or the forced value).
+  /// Recomputes dt from the CFL limits (or the forced value numerics.dt).
   void update_time_step();
   /// Largest bulk |f_int + m g| / (m g) over unconstrained nodes whose cells are
   /// all full of connected material (the equilibrium residual), from the forces
@@ -113,6 +115,8 @@ class ContinuumSolver {
  private:
   /// Cell c carries stress: holds material that is connected (phi >= phi_sep).
   bool carries_stress(size_t c) const;
+  /// dt from the CFL limits, or numerics.dt when `forced`.
+  void update_time_step(bool forced);
   /// Fill of every cell from the level set and the plate (solid_fraction_).
   void recompute_fill();
   /// solid_fraction_ for the current plate height.

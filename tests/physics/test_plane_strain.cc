@@ -1,8 +1,8 @@
 // Verification 8: plane strain. A quasi-2D scene (nothing depends on y) run on
 // a single y layer and on four layers gives the same fields to 1e-6 relative:
 // relaxation to equilibrium, then the orifice opened for 1 tau of drainage.
-// The time step is forced so both runs take the same steps (the automatic
-// step would use the smaller y spacing of the 4-layer grid).
+// The depth is 4 h so the 4-layer grid's y spacing equals h and both runs take
+// the same automatic steps.
 #include <gtest/gtest.h>
 
 #include "scenes.hh"
@@ -12,12 +12,11 @@ namespace {
 
 Scene silo(int y_layers) {
   Scene s = test::column(30.0, 20.0, 2.5, 0.4);
-  s.container.depth = 8.0;
+  s.container.depth = 10.0;
   s.grid.y_layers = y_layers;
   s.orifice.center = 15.0;
   s.orifice.width = 6.0;
   s.orifice.open = true;
-  s.numerics.dt = 0.02;
   return s;
 }
 

@@ -61,7 +61,9 @@ TEST(PlasticShear, RateDependentFrictionFollowsMuOfI) {
     const double expected = mu_y + (params.mu_2 - mu_y) / (params.inertial_i0 / inertial + 1);
     std::printf("I %.3f: tau_bar/p %.6f, mu(I) %.6f\n", inertial, r.tau_bar / r.p, expected);
     EXPECT_NEAR(r.tau_bar / r.p, expected, 1e-6);
-    if (factor == 1.0) EXPECT_NEAR(expected, 0.5 * (mu_y + params.mu_2), 1e-12);
+    if (factor == 1.0) {
+      EXPECT_NEAR(expected, 0.5 * (mu_y + params.mu_2), 1e-12);
+    }
   }
 }
 
