@@ -79,7 +79,7 @@ ContinuumSolver::ContinuumSolver(const Scene& scene)
   mass_floor_ = 1e-9 * kSolidDensity * grid_.cell_volume();
   update_solid_fraction();
   recompute_fill();
-  update_time_step();
+  update_time_step(false);  // a forced step is checked when it is taken
 }
 
 // ---------------------------------------------------------------- accessors
@@ -153,8 +153,18 @@ void ContinuumSolver::update_time_step(bool forced) {
     }
   if (!any) phi_min = std::max(scene_.yield.phi_sep, 0.3);
   wave_speed_ = std::sqrt(moduli_.p_wave() / (kSolidDensity * phi_min));
+  const double spacing = grid_.ny > 1 ? std::min(grid_.h, grid_.hy) : grid_.h;
   if (forced) {
     state_.dt = scene_.numerics.dt;
+    const double z = scene_.numerics.elastic_damping;
+    const double limit = (std::sqrt(1 + z * z) - z) * spacing / wave_speed_;
+    if (scene_.numerics.check_dt_limit && state_.dt > limit) {
+      std::ostringstream msg;
+      msg << "step " << state_.step << ", t = " << state_.time << " tau: unstable time step: numerics.dt = " << state_.dt
+          << " exceeds the stability limit " << limit << " tau = (sqrt(1 + z^2) - z) h / c_p with z = " << z
+          << ", h = " << spacing << ", c_p = " << wave_speed_;
+      throw NumericalError(msg.str());
+    }
     return;
   }
   double speed_max = 0;
@@ -163,7 +173,6 @@ void ContinuumSolver::update_time_step(bool forced) {
       const double* u = &state_.velocity[3 * n];
       speed_max = std::max(speed_max, std::sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]));
     }
-  const double spacing = grid_.ny > 1 ? std::min(grid_.h, grid_.hy) : grid_.h;
   state_.dt = scene_.numerics.cfl * spacing / (wave_speed_ + speed_max);
 }
 
@@ -435,7 +444,7 @@ RelaxationReport ContinuumSolver::relax_to_equilibrium() {
   std::fill(state_.velocity.begin(), state_.velocity.end(), 0.0);
   state_.orifice_open = was_open;
   state_.push_speed = speed;
-  update_time_step();
+  update_time_step(false);
   if (!report.converged) {
     std::ostringstream s;
     s << "initial equilibrium not reached: residual " << report.residual << " after " << report.steps
@@ -445,11 +454,17 @@ RelaxationReport ContinuumSolver::relax_to_equilibrium() {
   return report;
 }
 
-void ContinuumSolver::step(double max_dt) {
+void ContinuumSolver::step(double until) {
   {
     ScopedPhase phase(timings_, phase_commands_);
     update_time_step();
-    state_.dt = std::min(state_.dt, max_dt);
+    // Land on `until`: shorten the last step, or split the last two evenly so
+    // no sliver of a step is left.
+    const double remaining = until - state_.time;
+    if (remaining <= state_.dt)
+      state_.dt = remaining;
+    else if (remaining < 2 * state_.dt)
+      state_.dt = 0.5 * remaining;
     const double z = state_.plate_height + state_.push_speed * state_.dt;
     state_.plate_height = std::clamp(z, 0.0, scene_.push.z_max);
   }
@@ -480,10 +495,7 @@ void ContinuumSolver::step(double max_dt) {
 void ContinuumSolver::advance_to(double t) {
   const double tolerance = 1e-12 * std::max(1.0, std::abs(t));
   while (state_.time < t - tolerance) {
-    const double remaining = t - state_.time;
-    // Shorten the last step to land on t, or split the last two evenly so no
-    // sliver of a step is left.
-    step(remaining <= state_.dt ? remaining : remaining < 2 * state_.dt ? 0.5 * remaining : state_.dt);
+    step(t);
     if (t - state_.time <= tolerance) state_.time = t;
   }
 }

@@ -47,10 +47,10 @@ class ContinuumSolver {
   RelaxationReport relax_to_equilibrium();
 
   /// One continuum step of size dt() (recomputed from the CFL limits each step
-  /// unless numerics.dt forces it), at most max_dt. Throws NumericalError on a
-  /// non-finite value or an instability detected in the solution (message names
-  /// step, time, cell).
-  void step(double max_dt = std::numeric_limits<double>::infinity());
+  /// unless numerics.dt forces it), shortened so as not to pass time `until`.
+  /// Throws NumericalError on a non-finite value or an instability detected in
+  /// the solution (message names step, time, cell).
+  void step(double until = std::numeric_limits<double>::infinity());
 
   /// Steps until time() == t: the last steps are shortened to land on it.
   void advance_to(double t);

@@ -75,6 +75,10 @@ struct WallParams {
 struct NumericsParams {
   double cfl = 0.5;             ///< dt = cfl * h / (c_p + |u|max); 0 < cfl <= 1
   double dt = 0.0;              ///< forced time step, tau (0: from the CFL limits)
+  /// Refuse a forced dt above the predicted stability limit
+  /// (sqrt(1 + z^2) - z) h / c_p, z = elastic_damping. Off only to find the limit
+  /// from the solution (plastic yield can cap an unstable mode and hide it).
+  bool check_dt_limit = true;
   int reinit_every = 20;        ///< level-set fast-marching reinitialisation interval, steps
   double hourglass = 0.05;      ///< hourglass damping fraction per step (0..0.5)
   double relax_tolerance = 1e-4;  ///< initial equilibrium: |div sigma + rho g| / (rho g) in the bulk

@@ -247,5 +247,22 @@ TEST(Cli, InstabilityKeepsTheFramesWritten) {
   for (double v : test::read_all(file.openDataSet("/frames/velocity"))) ASSERT_TRUE(std::isfinite(v));
 }
 
+TEST(Cli, TooLargeForcedStepIsReportedNotWrittenAsNaN) {
+  // Verification 7 through the real binary: a forced step 1.5 times the
+  // predicted limit (0.744 h / c_p with the default damping; h / c_p = 0.046
+  // tau for this column) stops the run after frame 0 with exit 70 and a clear
+  // message; nothing non-finite reaches the file.
+  test::TempDir tmp;
+  const std::string h5 = tmp.file("forced.h5");
+  const auto r = granflow({"run", kColumn, "--duration", "5", "--set", "numerics.dt=0.052", "--out", h5});
+  EXPECT_EQ(r.exit_code, 70) << r.err;
+  EXPECT_NE(r.err.find("unstable time step"), std::string::npos) << r.err;
+  H5::H5File file(h5, H5F_ACC_RDONLY);
+  const std::vector<double> time = test::read_all(file.openDataSet("/frames/time"));
+  ASSERT_EQ(time.size(), 1u);
+  for (double v : test::read_all(file.openDataSet("/frames/velocity"))) ASSERT_TRUE(std::isfinite(v));
+  for (double v : test::read_all(file.openDataSet("/frames/stress"))) ASSERT_TRUE(std::isfinite(v));
+}
+
 }  // namespace
 }  // namespace granflow

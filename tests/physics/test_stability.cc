@@ -26,6 +26,7 @@ Scene stability_column(double dt, double damping) {
   s.yield.mu_0 = s.yield.mu_min = s.yield.mu_max = 2.0;
   s.numerics.dt = dt;
   s.numerics.elastic_damping = damping;
+  s.numerics.check_dt_limit = false;  // find the limit from the solution
   return s;
 }
 
@@ -91,6 +92,31 @@ TEST(Stability, LargestStableStepMatchesPrediction) {
   const std::string blown = run_forced(1.5 * stable * h_over_c, damping, 1000);
   std::printf("1.5 x limit: %s\n", blown.c_str());
   EXPECT_NE(blown.find("unstable"), std::string::npos) << blown;
+}
+
+TEST(Stability, ForcedStepAboveThePredictedLimitIsRefused) {
+  // With the check on (the default), a forced step above the predicted limit
+  // is refused at the first step, for any material: plastic yield would
+  // otherwise cap the growing mode and hide it.
+  Scene s = test::column(20.0, 25.0, 2.5, 0.3);
+  ContinuumSolver probe(s);
+  const double z = s.numerics.elastic_damping;
+  const double limit = (std::sqrt(1 + z * z) - z) * probe.grid().h / probe.wave_speed();
+  s.numerics.dt = 0.99 * limit;
+  ContinuumSolver below(s);
+  below.relax_to_equilibrium();
+  EXPECT_NO_THROW(below.advance_to(2.0));
+  s.numerics.dt = 1.01 * limit;
+  ContinuumSolver above(s);
+  above.relax_to_equilibrium();  // the relaxation takes the safe step
+  try {
+    above.step();
+    FAIL() << "a step above the limit was taken";
+  } catch (const NumericalError& e) {
+    std::printf("%s\n", e.what());
+    EXPECT_NE(std::string(e.what()).find("stability limit"), std::string::npos);
+    EXPECT_EQ(above.steps(), 0);
+  }
 }
 
 }  // namespace

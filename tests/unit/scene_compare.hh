@@ -45,6 +45,8 @@ inline void expect_same_scene(const Scene& a, const Scene& b) {
   EXPECT_EQ(a.numerics.relax_tolerance, b.numerics.relax_tolerance);
   EXPECT_EQ(a.numerics.relax_max_steps, b.numerics.relax_max_steps);
   EXPECT_EQ(a.numerics.max_speed_factor, b.numerics.max_speed_factor);
+  EXPECT_EQ(a.numerics.check_dt_limit, b.numerics.check_dt_limit);
+  EXPECT_EQ(a.numerics.elastic_damping, b.numerics.elastic_damping);
   EXPECT_EQ(a.physics.gravity, b.physics.gravity);
 }
 

@@ -27,7 +27,7 @@ Scene unusual_scene() {
   s.orifice = {18.75, 6.125, true};
   s.push = {20.0, 30.0, -0.07, 15.5};
   s.walls = {0.35, 0.0};
-  s.numerics = {0.3, 1.0e-3, 5, 0.1, 3.3e-7, 12345, 0.8};
+  s.numerics = {0.3, 1.0e-3, false, 5, 0.1, 3.3e-7, 12345, 0.8, 0.45};
   s.physics = {0.98};
   return s;
 }
