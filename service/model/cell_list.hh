@@ -102,16 +102,20 @@ void CellList::for_each_overlap_sorted(F&& f) const {
   const double* __restrict y = sy_.data();
   const double* __restrict z = sz_.data();
   const double* __restrict r = sr_.data();
-  auto test = [&](uint32_t a, uint32_t b) {
-    const double dx = x[b] - x[a];
-    double dy = y[b] - y[a];
-    dy -= dy > half_depth ? depth_ : (dy < -half_depth ? -depth_ : 0.0);  // minimum image
-    const double dz = z[b] - z[a];
-    const double reach = r[a] + r[b];
-    const double d2 = dx * dx + dy * dy + dz * dz;
-    if (d2 < reach * reach) {
-      const double dist = std::sqrt(d2);
-      f(a, b, dx, dy, dz, dist, reach - dist);
+  const double depth = depth_;
+  // Tests particle a (its values held in registers) against slots b0..b1.
+  auto test_range = [&f, x, y, z, r, depth, half_depth](uint32_t a, uint32_t b0, uint32_t b1) {
+    const double xa = x[a], ya = y[a], za = z[a], ra = r[a];
+    for (uint32_t b = b0; b < b1; ++b) {
+      const double dx = x[b] - xa, dz = z[b] - za;
+      double dy = y[b] - ya;
+      dy += (dy < -half_depth ? depth : 0.0) - (dy > half_depth ? depth : 0.0);  // minimum image
+      const double reach = ra + r[b];
+      const double d2 = dx * dx + dy * dy + dz * dz;
+      if (d2 < reach * reach) {
+        const double dist = std::sqrt(d2);
+        f(a, b, dx, dy, dz, dist, reach - dist);
+      }
     }
   };
 
@@ -121,8 +125,7 @@ void CellList::for_each_overlap_sorted(F&& f) const {
         const size_t home = bin_of(ix, iy, iz);
         const uint32_t a0 = bin_start_[home], a1 = bin_start_[home + 1];
         if (a0 == a1) continue;
-        for (uint32_t a = a0; a < a1; ++a)
-          for (uint32_t b = a + 1; b < a1; ++b) test(a, b);
+        for (uint32_t a = a0; a < a1; ++a) test_range(a, a + 1, a1);
         for (int s = 0; s < n_stencil; ++s) {
           const int jx = ix + stencil[s].dx, jz = iz + stencil[s].dz;
           if (jx < 0 || jx >= nbx_ || jz >= nbz_) continue;
@@ -130,8 +133,8 @@ void CellList::for_each_overlap_sorted(F&& f) const {
           jy = jy < 0 ? jy + nby_ : (jy >= nby_ ? jy - nby_ : jy);
           const size_t other = bin_of(jx, jy, jz);
           const uint32_t b0 = bin_start_[other], b1 = bin_start_[other + 1];
-          for (uint32_t a = a0; a < a1; ++a)
-            for (uint32_t b = b0; b < b1; ++b) test(a, b);
+          if (b0 == b1) continue;
+          for (uint32_t a = a0; a < a1; ++a) test_range(a, b0, b1);
         }
       }
 }
