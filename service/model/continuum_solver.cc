@@ -258,16 +258,21 @@ void ContinuumSolver::damp_hourglass() {
           const double share = kSolidDensity * state_.phi[c] * state_.fill[c] * volume / 8.0;
           if (share <= 0) continue;
           const auto corners = cell_corners(g, i, j, k);
-          const Eigen::Vector3d mean = cell_centre_velocity(g, state_.velocity, i, j, k);
-          const Eigen::Matrix3d L = velocity_gradient(g, state_.velocity, i, j, k);
+          const CornerVelocities u = gather_corners(g, state_.velocity, i, j, k);
+          Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+          for (const auto& v : u) mean += v;
+          mean /= 8.0;
+          const Eigen::Matrix3d L = velocity_gradient(g, u);
+          // L times the corner offset (+-h/2, +-hy/2, +-h/2), by column.
+          const Eigen::Vector3d lx = 0.5 * g.h * L.col(0), ly = 0.5 * g.hy * L.col(1), lz = 0.5 * g.h * L.col(2);
           for (int corner = 0; corner < 8; ++corner) {
-            const Eigen::Vector3d offset(((corner & 1) - 0.5) * g.h, (((corner >> 1) & 1) - 0.5) * g.hy,
-                                         (((corner >> 2) & 1) - 0.5) * g.h);
-            const size_t n = corners[corner];
-            const Eigen::Vector3d r =
-                Eigen::Vector3d(state_.velocity[3 * n], state_.velocity[3 * n + 1], state_.velocity[3 * n + 2]) -
-                mean - L * offset;
-            for (int q = 0; q < 3; ++q) delta[3 * n + q] += share * r[q];
+            const Eigen::Vector3d linear =
+                mean + (corner & 1 ? lx : -lx) + (corner & 2 ? ly : -ly) + (corner & 4 ? lz : -lz);
+            const Eigen::Vector3d r = share * (u[corner] - linear);
+            double* d = &delta[3 * corners[corner]];
+            d[0] += r.x();
+            d[1] += r.y();
+            d[2] += r.z();
           }
         }
     for (size_t n = 0; n < g.nodes(); ++n) {

@@ -24,6 +24,15 @@ std::array<size_t, 8> cell_corners(const Grid& g, int i, int j, int k);
 /// Gradient weight of corner number `corner` (a + 2b + 4c), 1/d.
 Eigen::Vector3d corner_weight(const Grid& g, int corner);
 
+/// The velocities of the 8 corners of one cell, in corner order (a + 2b + 4c).
+using CornerVelocities = std::array<Eigen::Vector3d, 8>;
+
+/// Gathers the corner velocities of cell (i, j, k).
+CornerVelocities gather_corners(const Grid& g, const std::vector<double>& velocity, int i, int j, int k);
+
+/// Velocity gradient L_ab = du_a/dx_b at the cell centre from its corner velocities, 1/tau.
+Eigen::Matrix3d velocity_gradient(const Grid& g, const CornerVelocities& u);
+
 /// Velocity gradient L_ab = du_a/dx_b at the centre of cell (i, j, k), 1/tau.
 Eigen::Matrix3d velocity_gradient(const Grid& g, const std::vector<double>& velocity, int i, int j, int k);
 

@@ -29,7 +29,12 @@ struct Grid {
 
   size_t cell(int i, int j, int k) const { return (size_t(k) * ny + j) * nx + i; }
   size_t node(int i, int j, int k) const { return (size_t(k) * ny + wrap_y(j)) * (nx + 1) + i; }
-  int wrap_y(int j) const { return ((j % ny) + ny) % ny; }
+  /// j folded into 0..ny-1 (periodic y); cheap for the neighbours j in -ny..2ny-1.
+  int wrap_y(int j) const {
+    if (j < 0) j += ny;
+    if (j >= ny) j -= ny;
+    return (j >= 0 && j < ny) ? j : ((j % ny) + ny) % ny;
+  }
 
   double cell_x(int i) const { return (i + 0.5) * h; }
   double cell_y(int j) const { return (j + 0.5) * hy; }
