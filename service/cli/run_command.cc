@@ -68,7 +68,7 @@ void run_solver(const RunOptions& o, const Scene& scene, RunSummary& summary,
               g.nz, g.h, g.hy, solver->wave_speed(), solver->dt());
 
   const Stopwatch relax_clock;
-  const RelaxationReport relax = solver->relax_to_equilibrium();
+  const EquilibriumReport relax = solver->relax_to_equilibrium();
   summary.relax_steps = relax.steps;
   summary.relax_residual = relax.residual;
   summary.relax_converged = relax.converged;

@@ -6,6 +6,7 @@
 
 #include "discrete_operators.hh"
 #include "errors.hh"
+#include "verify.hh"
 #include "level_set.hh"
 #include "transport.hh"
 
@@ -15,6 +16,8 @@ namespace {
 
 /// Densest random packing a cell may reach; phi is kept in [0, kPhiMax].
 constexpr double kPhiMax = 0.74;
+/// Below this fill a cell's phi is not solid / fill (too noisy), d^3 / d^3.
+constexpr double kMinFillForPhi = 0.05;
 
 /// Initial packing fraction at height z: the scene's profile (piecewise linear,
 /// constant beyond its ends) or its uniform value.
@@ -335,6 +338,7 @@ void ContinuumSolver::update_stress(bool frozen) {
       for (int i = 0; i < g.nx; ++i) {
         const size_t c = g.cell(i, j, k);
         if (!carries_stress(c)) {
+          state_.yielded[c] = 0;
           std::fill_n(&state_.stress[6 * c], 6, 0.0);
           std::fill_n(&state_.viscous_stress[6 * c], 6, 0.0);
           continue;
@@ -342,7 +346,7 @@ void ContinuumSolver::update_stress(bool frozen) {
         const Eigen::Matrix3d L = velocity_gradient(g, state_.velocity, i, j, k);
         const Eigen::Matrix3d rotated = rotate_objectively(stress_matrix(state_.stress, c), L, dt);
         Eigen::Matrix3d sigma = rotated + elastic_increment(L, dt, moduli_);
-        yield_.return_to_yield(sigma, state_.phi[c], shear_rate(L));
+        state_.yielded[c] = yield_.return_to_yield(sigma, state_.phi[c], shear_rate(L)) == YieldOutcome::plastic;
         store_stress(state_.stress, c, sigma);
         store_stress(state_.viscous_stress, c, (damping_time / dt) * (sigma - rotated));
       }
@@ -417,9 +421,35 @@ double ContinuumSolver::bulk_residual() const {
   return worst;
 }
 
+// ---------------------------------------------------------------- coupling
+
+void ContinuumSolver::set_packing_fraction(const std::vector<double>& solid_fraction) {
+  VERIFY(solid_fraction.size() == grid_.cells(), "one solid fraction per cell");
+  for (size_t c = 0; c < grid_.cells(); ++c) {
+    // phi is the packing of the material part of the cell: solid / fill.
+    if (state_.fill[c] > kMinFillForPhi)
+      state_.phi[c] = std::min(kPhiMax, solid_fraction[c] / state_.fill[c]);
+    else if (solid_fraction[c] > 0)
+      state_.phi[c] = std::min(kPhiMax, solid_fraction[c] / kMinFillForPhi);
+  }
+}
+
+void ContinuumSolver::nudge_surface(const std::vector<double>& solid_fraction, double reference_phi, double weight) {
+  VERIFY(solid_fraction.size() == grid_.cells() && reference_phi > 0 && weight >= 0 && weight <= 1,
+         "nudge_surface arguments");
+  // Target: the signed distance to the contour where the deposited solid
+  // fraction is half the bulk value (a smoothed surface of the pile), built as
+  // h (1/2 - solid / reference) (negative in the pile) and reinitialised.
+  std::vector<double> target(grid_.cells());
+  for (size_t c = 0; c < grid_.cells(); ++c) target[c] = grid_.h * (0.5 - solid_fraction[c] / reference_phi);
+  reinitialize_level_set(grid_, target);
+  for (size_t c = 0; c < grid_.cells(); ++c) state_.level_set[c] += weight * (target[c] - state_.level_set[c]);
+  recompute_fill();
+}
+
 // ---------------------------------------------------------------- drivers
 
-RelaxationReport ContinuumSolver::relax_to_equilibrium() {
+EquilibriumReport ContinuumSolver::relax_to_equilibrium() {
   // A static pile before t = 0: orifice closed, plate at rest, material frozen.
   const bool was_open = state_.orifice_open;
   const double speed = state_.push_speed;
@@ -433,7 +463,7 @@ RelaxationReport ContinuumSolver::relax_to_equilibrium() {
   const double omega_min = std::min(M_PI * wave_speed_ / (2.0 * scene_.material.fill_height),
                                     M_PI * c_s / grid_.width());
   const double damping = std::clamp(2.0 * omega_min * state_.dt, 1e-4, 0.5);
-  RelaxationReport report;
+  EquilibriumReport report;
   for (report.steps = 0; report.steps < scene_.numerics.relax_max_steps; ++report.steps) {
     update_velocity(true);
     report.residual = bulk_residual();

@@ -26,7 +26,7 @@
 namespace granflow {
 
 /// Outcome of the initial static-equilibrium relaxation.
-struct RelaxationReport {
+struct EquilibriumReport {
   long steps = 0;          ///< damped steps taken
   double residual = 0.0;   ///< final bulk |div sigma + rho g| / (rho g), largest over bulk nodes
   bool converged = false;  ///< residual below the scene's tolerance
@@ -44,7 +44,7 @@ class ContinuumSolver {
   /// (no advection, level set and phi fixed) until the bulk residual is under
   /// numerics.relax_tolerance. Leaves zero velocity. Throws NumericalError if it
   /// does not converge within numerics.relax_max_steps.
-  RelaxationReport relax_to_equilibrium();
+  EquilibriumReport relax_to_equilibrium();
 
   /// One continuum step of size dt() (recomputed from the CFL limits each step
   /// unless numerics.dt forces it), shortened so as not to pass time `until`.
@@ -85,6 +85,15 @@ class ContinuumSolver {
   double total_mass() const;
   /// Mass that has left through the orifice since t = 0, m.
   double discharged_mass() const;
+
+  // --- coupling to the particles ---
+  /// Feeds the particles' deposited solid fraction (solid volume / cell volume,
+  /// per cell) back: phi = solid / fill, at most the densest packing.
+  void set_packing_fraction(const std::vector<double>& solid_fraction);
+  /// Moves the level set the fraction `weight` (0..1) toward the smoothed
+  /// surface of the particle pile: the contour where the deposited solid
+  /// fraction is half `reference_phi` (the bulk packing fraction).
+  void nudge_surface(const std::vector<double>& solid_fraction, double reference_phi, double weight);
 
   /// Direct access for tests and for the coupling to particles.
   ContinuumState& state() { return state_; }

@@ -3,6 +3,7 @@
 // cell fields by Grid::cell() (grid.hh).
 #pragma once
 
+#include <cstdint>
 #include <vector>
 
 #include "grid.hh"
@@ -18,7 +19,8 @@ struct ContinuumState {
         viscous_stress(6 * g.cells(), 0.0),
         phi(g.cells(), 0.0),
         level_set(g.cells(), 0.0),
-        fill(g.cells(), 0.0) {}
+        fill(g.cells(), 0.0),
+        yielded(g.cells(), 0) {}
 
   // --- nodes ---
   std::vector<double> velocity;   ///< u, 3 per node (x, y, z), sqrt(g d)
@@ -33,6 +35,9 @@ struct ContinuumState {
   std::vector<double> phi;        ///< packing fraction of the material in the cell
   std::vector<double> level_set;  ///< signed distance to the free surface, d, negative in material
   std::vector<double> fill;       ///< fraction of the cell volume holding material, 0..1
+  /// 1 where the last stress update returned the stress to the yield surface
+  /// (plastic flow), else 0.
+  std::vector<std::uint8_t> yielded;
 
   // --- clocks and boundary state ---
   double time = 0.0;          ///< simulated time, tau

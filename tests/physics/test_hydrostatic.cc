@@ -20,7 +20,7 @@ double basal_error(double h) {
   // by the relaxation's own error (~1e-4 relative in the basal stress).
   s.numerics.relax_tolerance = 1e-6;
   ContinuumSolver solver(s);
-  const RelaxationReport r = solver.relax_to_equilibrium();
+  const EquilibriumReport r = solver.relax_to_equilibrium();
   EXPECT_TRUE(r.converged);
   const double exact = -kSolidDensity * 1.0 * kFill * 0.5 * (0.64 + 0.56);
   const double error = test::basal_szz(solver) / exact - 1;

@@ -39,7 +39,7 @@ TEST(PlaneStrain, OneLayerMatchesFourLayers) {
   ContinuumSolver one(silo(1)), four(silo(4));
   ASSERT_EQ(one.grid().ny, 1);
   ASSERT_EQ(four.grid().ny, 4);
-  const RelaxationReport r1 = one.relax_to_equilibrium(), r4 = four.relax_to_equilibrium();
+  const EquilibriumReport r1 = one.relax_to_equilibrium(), r4 = four.relax_to_equilibrium();
   EXPECT_EQ(r1.steps, r4.steps);
   one.advance_to(1.0);
   four.advance_to(1.0);

@@ -1,0 +1,209 @@
+#include "coupled_model.hh"
+
+#include <algorithm>
+#include <cmath>
+
+#include "errors.hh"
+
+namespace granflow {
+
+namespace {
+
+/// splitmix64: a small portable PRNG (same sequence everywhere), uniform in [0, 1).
+double next_uniform(std::uint64_t& state) {
+  std::uint64_t z = (state += 0x9E3779B97F4A7C15ull);
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  z ^= z >> 31;
+  return double(z >> 11) * 0x1.0p-53;
+}
+
+/// Mean deposited solid fraction of the bulk cells (those above 0.4), the
+/// reference for the half-density surface contour; 0.6 when there are none.
+double bulk_solid_fraction(const std::vector<double>& solid) {
+  double sum = 0;
+  long count = 0;
+  for (double s : solid)
+    if (s > 0.4) sum += s, ++count;
+  return count > 0 ? sum / count : 0.6;
+}
+
+}  // namespace
+
+CoupledModel::CoupledModel(const Scene& scene, const DiscreteParams& discrete, Particles particles)
+    : scene_(scene),
+      discrete_(discrete),
+      continuum_(scene),
+      particles_(std::move(particles)),
+      relaxation_(WallGeometry{}),
+      recycle_state_(discrete.recycle_seed) {
+  if (!(discrete_.relaxation > 0 && discrete_.relaxation <= 1)) throw ConfigError("discrete.relaxation must be in (0, 1]");
+  if (discrete_.sweeps < 0) throw ConfigError("discrete.sweeps must be >= 0");
+  relaxation_.set_walls(walls());
+  phase_advect_ = timings_.phase("advect");
+  phase_relax_ = timings_.phase("relax");
+  phase_deposit_ = timings_.phase("deposit");
+  const Grid& g = continuum_.grid();
+  displacement_.assign(3 * g.nodes(), 0.0);
+  yielded_.assign(g.cells(), 0);
+  initial_count_ = particles_.size();
+  for (std::int64_t id : particles_.id) next_id_ = std::max(next_id_, id + 1);
+}
+
+WallGeometry CoupledModel::walls() const {
+  const ContinuumState& s = continuum_.state();
+  WallGeometry w;
+  w.width = continuum_.grid().width();
+  w.depth = scene_.container.depth;
+  w.orifice_open = s.orifice_open;
+  w.slot_x0 = scene_.orifice.center - 0.5 * s.orifice_width;
+  w.slot_x1 = scene_.orifice.center + 0.5 * s.orifice_width;
+  w.plate_present = scene_.push.x_max > scene_.push.x_min && s.plate_height > 0;
+  w.plate_x_min = scene_.push.x_min;
+  w.plate_x_max = scene_.push.x_max;
+  w.plate_z = s.plate_height;
+  return w;
+}
+
+EquilibriumReport CoupledModel::relax_to_equilibrium() {
+  deposit(1.0);  // phi from the packing and the level set on the pile surface
+  return continuum_.relax_to_equilibrium();
+}
+
+void CoupledModel::step(double until) {
+  continuum_.step(until);
+  const ContinuumState& s = continuum_.state();
+  const Grid& g = continuum_.grid();
+  const double dt = s.dt;
+  for (size_t n = 0; n < g.nodes(); ++n) {
+    double* d = &displacement_[3 * n];
+    const double* u = &s.velocity[3 * n];
+    d[0] += u[0] * dt, d[1] += u[1] * dt, d[2] += u[2] * dt;
+    if (s.node_mass[n] > 0)
+      max_node_displacement_ = std::max(max_node_displacement_, std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]));
+  }
+  for (size_t c = 0; c < g.cells(); ++c) yielded_[c] |= s.yielded[c];
+  ++steps_since_discrete_;
+  const bool due = discrete_.fixed_interval > 0 ? steps_since_discrete_ >= discrete_.fixed_interval
+                                                : max_node_displacement_ >= discrete_.max_displacement ||
+                                                      continuum_.time() - time_of_discrete_ >= discrete_.max_interval;
+  if (due) discrete_step();
+}
+
+void CoupledModel::advance_to(double t) {
+  const double tolerance = 1e-12 * std::max(1.0, std::abs(t));
+  while (continuum_.time() < t - tolerance) step(t);
+}
+
+void CoupledModel::discrete_step() {
+  {
+    ScopedPhase phase(timings_, phase_advect_);
+    advect();
+    remove_discharged();
+  }
+  {
+    ScopedPhase phase(timings_, phase_relax_);
+    relaxation_.set_walls(walls());
+    const RelaxationParams params{discrete_.relaxation, discrete_.sweeps, 0.0};
+    const RelaxationReport report =
+        discrete_.skip_rest ? relaxation_.relax(particles_, params, active_) : relaxation_.relax(particles_, params);
+    max_overlap_ = report.max_overlap_after;
+  }
+  {
+    ScopedPhase phase(timings_, phase_deposit_);
+    deposit(discrete_.surface_nudge);
+  }
+  std::fill(displacement_.begin(), displacement_.end(), 0.0);
+  std::fill(yielded_.begin(), yielded_.end(), 0);
+  max_node_displacement_ = 0;
+  steps_since_discrete_ = 0;
+  time_of_discrete_ = continuum_.time();
+  ++discrete_steps_;
+}
+
+void CoupledModel::advect() {
+  const Grid& g = continuum_.grid();
+  const WallGeometry w = walls();
+  interpolate_nodes(g, displacement_, particles_, moved_);
+  const size_t n = particles_.size();
+  active_.assign(n, 1);
+  last_active_ = 0;
+  for (size_t p = 0; p < n; ++p) {
+    const double dx = moved_.x[p], dy = moved_.y[p], dz = moved_.z[p];
+    if (discrete_.skip_rest) {
+      const double moved = std::sqrt(dx * dx + dy * dy + dz * dz);
+      const int i = std::clamp(int(particles_.x[p] / g.h), 0, g.nx - 1);
+      const int j = std::clamp(int(particles_.y[p] / g.hy), 0, g.ny - 1);
+      const int k = std::clamp(int(particles_.z[p] / g.h), 0, g.nz - 1);
+      if (moved < discrete_.rest_displacement && !yielded_[g.cell(i, j, k)]) {
+        active_[p] = 0;
+        continue;
+      }
+    }
+    ++last_active_;
+    const double r = 0.5 * particles_.diameter[p];
+    double x = particles_.x[p] + dx, y = particles_.y[p] + dy, z = particles_.z[p] + dz;
+    x = std::clamp(x, r, w.width - r);  // stopped at the side walls
+    y = std::fmod(y, w.depth);
+    if (y < 0) y += w.depth;
+    const bool over_slot = w.orifice_open && x > w.slot_x0 && x < w.slot_x1;
+    const bool over_plate = w.plate_present && x >= w.plate_x_min && x <= w.plate_x_max;
+    if (over_plate)
+      z = std::max(z, w.plate_z + r);  // particles stay above the plate
+    else if (!over_slot)
+      z = std::max(z, r);  // stopped at the closed base
+    particles_.x[p] = x, particles_.y[p] = y, particles_.z[p] = z;
+  }
+}
+
+void CoupledModel::remove_discharged() {
+  long removed = 0;
+  for (size_t p = 0; p < particles_.size();) {
+    if (particles_.z[p] >= 0) {
+      ++p;
+      continue;
+    }
+    ++removed;
+    if (discrete_.recycle) {
+      recycle(p);
+      active_[p] = 1;
+      ++p;
+    } else {
+      particles_.remove(p);
+      active_[p] = active_.back();
+      active_.pop_back();
+    }
+  }
+  if (removed > 0) {
+    discharged_ += removed;
+    discharge_record_.emplace_back(continuum_.time(), discharged_);
+  }
+}
+
+void CoupledModel::recycle(size_t n) {
+  const WallGeometry w = walls();
+  const double d = particles_.diameter[n], r = 0.5 * d;
+  const double x = r + next_uniform(recycle_state_) * (w.width - d);
+  const double y = next_uniform(recycle_state_) * w.depth;
+  // Lowest height at (x, y) touching no particle: above every one whose
+  // horizontal distance (periodic in y) is under the contact distance.
+  double z = r;
+  for (size_t p = 0; p < particles_.size(); ++p) {
+    if (p == n) continue;
+    double ry = std::abs(particles_.y[p] - y);
+    ry = std::min(ry, w.depth - ry);
+    const double rx = particles_.x[p] - x, contact = 0.5 * (particles_.diameter[p] + d);
+    const double rho2 = rx * rx + ry * ry;
+    if (rho2 < contact * contact) z = std::max(z, particles_.z[p] + std::sqrt(contact * contact - rho2));
+  }
+  particles_.x[n] = x, particles_.y[n] = y, particles_.z[n] = z + 1e-3;
+  particles_.id[n] = next_id_++;
+}
+
+void CoupledModel::deposit(double nudge) {
+  deposit_volume_fraction(continuum_.grid(), particles_, solid_);
+  if (nudge > 0) continuum_.nudge_surface(solid_, bulk_solid_fraction(solid_), nudge);
+  continuum_.set_packing_fraction(solid_);
+}
+
+}  // namespace granflow

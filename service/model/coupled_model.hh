@@ -1,0 +1,103 @@
+// CoupledModel: granflow's coupled continuum/discrete model (DESIGN.md §3).
+// The continuum (ContinuumSolver) steps; the displacement it makes (sum of
+// u dt at the nodes) accumulates, and at each discrete step the particles
+//   1. advect: each moves by the accumulated displacement interpolated to it,
+//      stopped at the walls, the closed base and the plate;
+//      those that fell through the open slot (centre below the base) are
+//      removed and counted (or recycled onto the free surface);
+//   2. relax: overlaps are pushed apart (OverlapRelaxation);
+//   3. deposit: their volume gives phi on the grid (deposition.hh), fed back to
+//      the continuum's density and yield, and the level set is nudged toward
+//      the smoothed pile surface.
+// Particles at rest (small displacement, no yield) are neither advected nor
+// relaxed when discrete.skip_rest is set.
+#pragma once
+
+#include <cstdint>
+#include <utility>
+#include <vector>
+
+#include "continuum_solver.hh"
+#include "deposition.hh"
+#include "discrete_params.hh"
+#include "overlap_relaxation.hh"
+#include "particles.hh"
+
+namespace granflow {
+
+class CoupledModel {
+ public:
+  /// The scene's continuum and the given particles (a static packing, in the
+  /// container frame). Throws ConfigError for a scene the model cannot run.
+  CoupledModel(const Scene& scene, const DiscreteParams& discrete, Particles particles);
+
+  /// Before t = 0: phi from the particles, the surface on the pile, then the
+  /// continuum's static equilibrium (ContinuumSolver::relax_to_equilibrium).
+  EquilibriumReport relax_to_equilibrium();
+
+  /// One continuum step (at most up to time `until`), then a discrete step when due.
+  void step(double until = std::numeric_limits<double>::infinity());
+  /// Steps until time() == t.
+  void advance_to(double t);
+  /// A discrete step now, whatever the interval.
+  void discrete_step();
+
+  // --- boundary commands ---
+  void set_orifice_open(bool open) { continuum_.set_orifice_open(open); }
+  void set_push_speed(double speed) { continuum_.set_push_speed(speed); }
+
+  // --- state ---
+  const ContinuumSolver& continuum() const { return continuum_; }
+  ContinuumSolver& continuum() { return continuum_; }
+  const Particles& particles() const { return particles_; }
+  double time() const { return continuum_.time(); }
+  long discrete_steps() const { return discrete_steps_; }
+  size_t particles_initial() const { return initial_count_; }
+  long discharged() const { return discharged_; }  ///< particles that left through the orifice
+  /// (time, cumulative discharged count) at each discrete step that removed any.
+  const std::vector<std::pair<double, long>>& discharge_record() const { return discharge_record_; }
+  double max_overlap() const { return max_overlap_; }  ///< after the last relaxation, d
+  /// Particles advected and relaxed at the last discrete step (the rest skipped).
+  size_t last_active() const { return last_active_; }
+  /// Continuum and discrete phases, seconds.
+  const PhaseTimings& discrete_timings() const { return timings_; }
+
+ private:
+  /// Wall geometry for the relaxation from the continuum's boundary state.
+  WallGeometry walls() const;
+  /// Moves the active particles by the accumulated displacement, stopped at walls.
+  void advect();
+  /// Removes (or recycles) particles whose centre fell below the base.
+  void remove_discharged();
+  /// Puts particle n back on the free surface at a pseudo-random x.
+  void recycle(size_t n);
+  /// Deposits phi and feeds it to the continuum (and the surface nudge).
+  void deposit(double nudge);
+
+  Scene scene_;
+  DiscreteParams discrete_;
+  ContinuumSolver continuum_;
+  Particles particles_;
+  OverlapRelaxation relaxation_;
+  PhaseTimings timings_;
+  int phase_advect_, phase_relax_, phase_deposit_;
+
+  std::vector<double> displacement_;   ///< accumulated sum of u dt per node, 3 per node, d
+  std::vector<std::uint8_t> yielded_;  ///< per cell: yielded at some step of the interval
+  std::vector<std::uint8_t> active_;   ///< per particle: moved at this discrete step
+  std::vector<double> solid_;          ///< deposited solid fraction per cell
+  ParticleVectors moved_;              ///< interpolated displacement per particle, d
+  long steps_since_discrete_ = 0;
+  double time_of_discrete_ = 0.0;      ///< tau
+  double max_node_displacement_ = 0.0; ///< d
+  long discrete_steps_ = 0;
+  size_t initial_count_ = 0;
+  long discharged_ = 0;
+  std::vector<std::pair<double, long>> discharge_record_;
+  double max_overlap_ = 0.0;
+  size_t last_active_ = 0;
+  std::uint64_t recycle_state_;        ///< PRNG state of the recycling positions
+  std::int64_t next_id_ = 0;
+};
+
+}  // namespace granflow
