@@ -5,6 +5,8 @@ add_library(granflow_io STATIC
   scene_file.cc
   scene_toml.cc
   hdf5_errors.cc
+  packing_file.cc
+  packing_cache.cc
   session_writer.cc)
 target_include_directories(granflow_io PUBLIC ${CMAKE_SOURCE_DIR}/service)
 target_link_libraries(granflow_io

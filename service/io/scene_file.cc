@@ -4,6 +4,7 @@
 #include <cerrno>
 #include <cmath>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <map>
@@ -244,6 +245,9 @@ class SceneReader {
       fail_value(key("push", "x_min"), s.push.x_min, fmt::format("must be <= push.x_max = {}", s.push.x_max));
     if (s.push.x_max > c.width)
       fail_value(key("push", "x_max"), s.push.x_max, fmt::format("must be <= container.width = {}", c.width));
+    if (s.packing.diameter_min > s.packing.diameter_max)
+      fail_value(key("packing", "diameter_min"), s.packing.diameter_min,
+                 fmt::format("must be <= packing.diameter_max = {}", s.packing.diameter_max));
     if (s.push.z_max >= c.height)
       fail_value(key("push", "z_max"), s.push.z_max, fmt::format("must be < container.height = {}", c.height));
   }
@@ -277,7 +281,12 @@ Scene load_scene(const std::string& path, const std::vector<std::string>& overri
   std::ostringstream text;
   text << in.rdbuf();
   if (in.bad()) throw ConfigError(fmt::format("{}: cannot read the scene file", path));
-  return parse_scene(text.str(), path, overrides);
+  Scene scene = parse_scene(text.str(), path, overrides);
+  // A relative packing file is relative to the scene file's directory.
+  if (scene.packing.source != "generate" && std::filesystem::path(scene.packing.source).is_relative())
+    scene.packing.source =
+        (std::filesystem::path(path).parent_path() / scene.packing.source).lexically_normal().string();
+  return scene;
 }
 
 }  // namespace granflow

@@ -92,6 +92,20 @@ struct NumericsParams {
   double elastic_damping = 0.3;
 };
 
+/// Where the initial particles come from, and how a generated packing is made
+/// (model/packing_generator.hh; a generated packing is cached by scene and seed).
+struct PackingParams {
+  /// "generate", or the path of a packing file (LAMMPS text dump or `x y z diameter`
+  /// text); a relative path is relative to the scene file's directory.
+  std::string source = "generate";
+  int seed = 1;                ///< generator PRNG seed (>= 0): same seed, same packing
+  double diameter_min = 0.9;   ///< generated diameters uniform in [min, max], d
+  double diameter_max = 1.1;   ///< d (== diameter_min: monodisperse)
+  double friction = 0.5;       ///< Coulomb friction of the optional settling under gravity
+  double settle_time = 0.0;    ///< optional settling under gravity after growth, tau (0: none)
+  bool cache = true;           ///< reuse a generated packing from the packing cache
+};
+
 struct PhysicsParams {
   double gravity = 1.0;  ///< g along -z, d / tau^2
 };
@@ -107,6 +121,7 @@ struct Scene {
   PushParams push;
   WallParams walls;
   NumericsParams numerics;
+  PackingParams packing;
   PhysicsParams physics;
 };
 

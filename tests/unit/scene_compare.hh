@@ -47,6 +47,13 @@ inline void expect_same_scene(const Scene& a, const Scene& b) {
   EXPECT_EQ(a.numerics.max_speed_factor, b.numerics.max_speed_factor);
   EXPECT_EQ(a.numerics.check_dt_limit, b.numerics.check_dt_limit);
   EXPECT_EQ(a.numerics.elastic_damping, b.numerics.elastic_damping);
+  EXPECT_EQ(a.packing.source, b.packing.source);
+  EXPECT_EQ(a.packing.seed, b.packing.seed);
+  EXPECT_EQ(a.packing.diameter_min, b.packing.diameter_min);
+  EXPECT_EQ(a.packing.diameter_max, b.packing.diameter_max);
+  EXPECT_EQ(a.packing.friction, b.packing.friction);
+  EXPECT_EQ(a.packing.settle_time, b.packing.settle_time);
+  EXPECT_EQ(a.packing.cache, b.packing.cache);
   EXPECT_EQ(a.physics.gravity, b.physics.gravity);
 }
 

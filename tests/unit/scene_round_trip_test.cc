@@ -28,6 +28,7 @@ Scene unusual_scene() {
   s.push = {20.0, 30.0, -0.07, 15.5};
   s.walls = {0.35, 0.0};
   s.numerics = {0.3, 1.0e-3, false, 5, 0.1, 3.3e-7, 12345, 0.8, 0.45};
+  s.packing = {"/data/packings/silo.dump", 42, 0.95, 1.05, 0.3, 2.5, false};
   s.physics = {0.98};
   return s;
 }
