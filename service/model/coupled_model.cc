@@ -35,11 +35,10 @@ CoupledModel::CoupledModel(const Scene& scene, const DiscreteParams& discrete, P
       discrete_(discrete),
       continuum_(scene),
       particles_(std::move(particles)),
-      relaxation_(WallGeometry{}),
+      relaxation_(walls()),  // continuum_ and scene_ are built before relaxation_
       recycle_state_(discrete.recycle_seed) {
   if (!(discrete_.relaxation > 0 && discrete_.relaxation <= 1)) throw ConfigError("discrete.relaxation must be in (0, 1]");
   if (discrete_.sweeps < 0) throw ConfigError("discrete.sweeps must be >= 0");
-  relaxation_.set_walls(walls());
   phase_advect_ = timings_.phase("advect");
   phase_relax_ = timings_.phase("relax");
   phase_deposit_ = timings_.phase("deposit");
