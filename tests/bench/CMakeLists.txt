@@ -6,3 +6,6 @@ set_target_properties(bench_continuum PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAK
 add_executable(bench_discrete bench_discrete.cc)
 target_link_libraries(bench_discrete PRIVATE granflow_model benchmark::benchmark)
 set_target_properties(bench_discrete PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+add_executable(bench_packing bench_packing.cc)
+target_link_libraries(bench_packing PRIVATE granflow_model benchmark::benchmark)
+set_target_properties(bench_packing PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
