@@ -76,6 +76,17 @@ void check(const PackingRequest& q) {
   if (!(q.friction >= 0) || !(q.settle_time >= 0)) bad("friction and settle_time must be >= 0");
 }
 
+/// Cube root by Newton's method (only + * /, so the same bits on every libm).
+double portable_cbrt(double v) {
+  double x = v > 1 ? v : 1;
+  for (int k = 0; k < 200; ++k) {
+    const double next = x - (x * x * x - v) / (3 * x * x);
+    if (next == x) break;
+    x = next;
+  }
+  return x;
+}
+
 /// Mean of d^3 for d uniform in [a, b].
 double mean_cube(double a, double b) { return b > a ? (b * b * b * b - a * a * a * a) / (4 * (b - a)) : a * a * a; }
 
@@ -259,7 +270,7 @@ Particles generate_packing(const PackingRequest& q, PackingStats* stats) {
   PackingStats st;
   st.placed = n;
   // Shrunk spheres placed at random in the fill volume, then grown back to size.
-  const double shrink = std::cbrt(kDilutePhi / kNominalPhi);
+  const double shrink = portable_cbrt(kDilutePhi / kNominalPhi);
   const std::vector<double> radius = s.r;
   for (double& r : s.r) r *= shrink;
   // A lid half a diameter above the fill height keeps the centres near or below it.

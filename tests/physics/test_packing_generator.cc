@@ -26,6 +26,7 @@ const Particles& packing() {
 }
 
 constexpr PackingBox kBox{20, 6};
+constexpr std::uint64_t kSeed1Fingerprint = 0x425cff8f665f3feeULL;  // of the 8 x 4 x 6 request below
 constexpr PackingRegion kBulk{4, 16, 4, 16};  // away from walls, base and top
 
 TEST(PackingGenerator, BulkPackingFraction) {
@@ -115,6 +116,28 @@ TEST(PackingGenerator, Monodisperse) {
   EXPECT_LE(phi, 0.62);
   EXPECT_LT(max_overlap(p, kBox), 0.02);
   EXPECT_LT(global_q6(p, kBox, kBulk), 0.1);
+}
+
+/// FNV-1a over the bytes of every array.
+std::uint64_t fingerprint(const Particles& p) {
+  std::uint64_t h = 0xcbf29ce484222325ULL;
+  const auto mix = [&](const void* data, size_t n) {
+    const auto* b = static_cast<const unsigned char*>(data);
+    for (size_t i = 0; i < n; ++i) h = (h ^ b[i]) * 0x100000001b3ULL;
+  };
+  for (const auto* a : {&p.x, &p.y, &p.z, &p.diameter}) mix(a->data(), a->size() * sizeof(double));
+  mix(p.id.data(), p.id.size() * sizeof(std::int64_t));
+  return h;
+}
+
+TEST(PackingGenerator, KnownPackingOfSeed1) {
+  // A change here changes every generated packing: bump kGeneratorVersion in
+  // service/io/packing_cache.cc so cached packings are regenerated.
+  PackingRequest q;
+  q.width = 8, q.depth = 4, q.fill_height = 6, q.seed = 1;
+  const Particles p = generate_packing(q);
+  std::printf("fingerprint %016llx, %zu particles\n", static_cast<unsigned long long>(fingerprint(p)), p.size());
+  EXPECT_EQ(fingerprint(p), kSeed1Fingerprint);
 }
 
 TEST(PackingGenerator, ImpossibleRequestThrows) {
