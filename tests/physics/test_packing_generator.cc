@@ -140,6 +140,19 @@ TEST(PackingGenerator, KnownPackingOfSeed1) {
   EXPECT_EQ(fingerprint(p), kSeed1Fingerprint);
 }
 
+TEST(PackingGenerator, OptionalSettlingUnderGravity) {
+  PackingRequest q = small_silo();
+  q.settle_time = 2;
+  PackingStats st;
+  const Particles p = generate_packing(q, &st);
+  EXPECT_EQ(st.settle_steps, 500);
+  const double phi = packing_fraction(p, kBox, kBulk);
+  std::printf("settled 2 tau: bulk phi %.4f, max overlap %.4f\n", phi, max_overlap(p, kBox));
+  EXPECT_GE(phi, 0.58);
+  EXPECT_LE(phi, 0.62);
+  EXPECT_LT(max_overlap(p, kBox), 0.02);
+}
+
 TEST(PackingGenerator, ImpossibleRequestThrows) {
   PackingRequest q = small_silo();
   q.depth = 2;

@@ -99,6 +99,20 @@ TEST(PackingCache, SceneWithARelativePackingFile) {
   EXPECT_THROW(initial_packing(s, ""), DataError);
 }
 
+TEST(PackingScene, DiameterRangeChecked) {
+  try {
+    parse_scene("[packing]\ndiameter_min = 1.2\n", "s.toml");
+    FAIL() << "no error";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("s.toml:2: packing.diameter_min = 1.2: must be <= packing.diameter_max = 1.1"),
+              std::string::npos)
+        << e.what();
+  }
+  EXPECT_THROW(parse_scene("[packing]\nseed = -1\n", "s.toml"), ConfigError);
+  EXPECT_THROW(parse_scene("[packing]\nseed = 1.5\n", "s.toml"), ConfigError);
+  EXPECT_EQ(parse_scene("[packing]\nsource = \"/abs/p.txt\"\n", "s.toml").packing.source, "/abs/p.txt");
+}
+
 TEST(PackingCache, SceneGeneratesThroughTheCache) {
   test::TempDir tmp;
   Scene s;
