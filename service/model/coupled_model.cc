@@ -30,13 +30,13 @@ double bulk_solid_fraction(const std::vector<double>& solid) {
 
 }  // namespace
 
-CoupledModel::CoupledModel(const Scene& scene, const DiscreteParams& discrete, Particles particles)
+CoupledModel::CoupledModel(const Scene& scene, Particles particles)
     : scene_(scene),
-      discrete_(discrete),
+      discrete_(scene.discrete),
       continuum_(scene),
       particles_(std::move(particles)),
       relaxation_(walls()),  // continuum_ and scene_ are built before relaxation_
-      recycle_state_(discrete.recycle_seed) {
+      recycle_state_(std::uint64_t(scene.discrete.recycle_seed)) {
   if (!(discrete_.relaxation > 0 && discrete_.relaxation <= 1)) throw ConfigError("discrete.relaxation must be in (0, 1]");
   if (discrete_.sweeps < 0) throw ConfigError("discrete.sweeps must be >= 0");
   phase_advect_ = timings_.phase("advect");

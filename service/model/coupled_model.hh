@@ -28,8 +28,9 @@ namespace granflow {
 class CoupledModel {
  public:
   /// The scene's continuum and the given particles (a static packing, in the
-  /// container frame). Throws ConfigError for a scene the model cannot run.
-  CoupledModel(const Scene& scene, const DiscreteParams& discrete, Particles particles);
+  /// container frame), with the scene's [discrete] parameters. Throws
+  /// ConfigError for a scene the model cannot run.
+  CoupledModel(const Scene& scene, Particles particles);
 
   /// Before t = 0: phi from the particles, the surface on the pile, then the
   /// continuum's static equilibrium (ContinuumSolver::relax_to_equilibrium).

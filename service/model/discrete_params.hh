@@ -8,6 +8,9 @@
 namespace granflow {
 
 struct DiscreteParams {
+  /// Run the particles (the coupled model); false: the continuum alone, with
+  /// phi from material.phi / phi_profile.
+  bool enabled = true;
   /// Adaptive interval (the default): a discrete step once the largest
   /// continuum displacement accumulated at a node (sum of u dt) reaches this, d.
   double max_displacement = 0.2;
@@ -26,7 +29,7 @@ struct DiscreteParams {
   double rest_displacement = 1e-3;  ///< d per interval
   /// Discharged particles are put back on the free surface (a run without end).
   bool recycle = false;
-  std::uint64_t recycle_seed = 1;  ///< PRNG seed of the recycling positions
+  int recycle_seed = 1;  ///< PRNG seed of the recycling positions (>= 0)
   /// Weight (0..1) of the level-set nudge toward the pile surface per discrete step.
   double surface_nudge = 0.5;
 };

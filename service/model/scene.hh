@@ -9,6 +9,8 @@
 #include <utility>
 #include <vector>
 
+#include "discrete_params.hh"
+
 namespace granflow {
 
 /// Solid density of a particle, m / d^3 (a sphere of diameter 1 has mass 1).
@@ -122,6 +124,7 @@ struct Scene {
   WallParams walls;
   NumericsParams numerics;
   PackingParams packing;
+  DiscreteParams discrete;
   PhysicsParams physics;
 };
 

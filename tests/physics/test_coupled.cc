@@ -25,7 +25,7 @@ Particles packing_for(const Scene& s) { return generate_packing(packing_request(
 
 TEST(Coupled, ParticleCountIsInSiloPlusDischarged) {
   const Scene s = small_silo(20.0, 16.0, 5.0, true);
-  CoupledModel model(s, DiscreteParams{}, packing_for(s));
+  CoupledModel model(s, packing_for(s));
   const size_t initial = model.particles().size();
   ASSERT_GT(initial, 1000u);
   model.relax_to_equilibrium();
@@ -46,10 +46,9 @@ TEST(Coupled, ParticleCountIsInSiloPlusDischarged) {
 }
 
 TEST(Coupled, RecyclingKeepsTheCountAndLandsWithoutOverlap) {
-  const Scene s = small_silo(20.0, 16.0, 5.0, true);
-  DiscreteParams d;
-  d.recycle = true;
-  CoupledModel model(s, d, packing_for(s));
+  Scene s = small_silo(20.0, 16.0, 5.0, true);
+  s.discrete.recycle = true;
+  CoupledModel model(s, packing_for(s));
   const size_t initial = model.particles().size();
   model.relax_to_equilibrium();
   model.advance_to(4.0);
@@ -62,10 +61,9 @@ TEST(Coupled, RecyclingKeepsTheCountAndLandsWithoutOverlap) {
 TEST(Coupled, StaticPileStaysAtRest) {
   // Orifice closed, no skipping: 20 tau move no particle more than 0.05 d and
   // phi stays within 0.01 of its start.
-  const Scene s = small_silo(20.0, 16.0, 5.0, false);
-  DiscreteParams d;
-  d.skip_rest = false;
-  CoupledModel model(s, d, packing_for(s));
+  Scene s = small_silo(20.0, 16.0, 5.0, false);
+  s.discrete.skip_rest = false;
+  CoupledModel model(s, packing_for(s));
   model.relax_to_equilibrium();
   const Particles start = model.particles();
   const std::vector<double> phi0 = model.continuum().phi();

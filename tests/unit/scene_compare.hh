@@ -47,6 +47,17 @@ inline void expect_same_scene(const Scene& a, const Scene& b) {
   EXPECT_EQ(a.numerics.max_speed_factor, b.numerics.max_speed_factor);
   EXPECT_EQ(a.numerics.check_dt_limit, b.numerics.check_dt_limit);
   EXPECT_EQ(a.numerics.elastic_damping, b.numerics.elastic_damping);
+  EXPECT_EQ(a.discrete.enabled, b.discrete.enabled);
+  EXPECT_EQ(a.discrete.max_displacement, b.discrete.max_displacement);
+  EXPECT_EQ(a.discrete.fixed_interval, b.discrete.fixed_interval);
+  EXPECT_EQ(a.discrete.max_interval, b.discrete.max_interval);
+  EXPECT_EQ(a.discrete.relaxation, b.discrete.relaxation);
+  EXPECT_EQ(a.discrete.sweeps, b.discrete.sweeps);
+  EXPECT_EQ(a.discrete.skip_rest, b.discrete.skip_rest);
+  EXPECT_EQ(a.discrete.rest_displacement, b.discrete.rest_displacement);
+  EXPECT_EQ(a.discrete.recycle, b.discrete.recycle);
+  EXPECT_EQ(a.discrete.recycle_seed, b.discrete.recycle_seed);
+  EXPECT_EQ(a.discrete.surface_nudge, b.discrete.surface_nudge);
   EXPECT_EQ(a.packing.source, b.packing.source);
   EXPECT_EQ(a.packing.seed, b.packing.seed);
   EXPECT_EQ(a.packing.diameter_min, b.packing.diameter_min);
