@@ -425,13 +425,26 @@ double ContinuumSolver::bulk_residual() const {
 
 void ContinuumSolver::set_packing_fraction(const std::vector<double>& solid_fraction) {
   VERIFY(solid_fraction.size() == grid_.cells(), "one solid fraction per cell");
-  for (size_t c = 0; c < grid_.cells(); ++c) {
-    // phi is the packing of the material part of the cell: solid / fill.
-    if (state_.fill[c] > kMinFillForPhi)
-      state_.phi[c] = std::min(kPhiMax, solid_fraction[c] / state_.fill[c]);
-    else if (solid_fraction[c] > 0)
-      state_.phi[c] = std::min(kPhiMax, solid_fraction[c] / kMinFillForPhi);
-  }
+  const Grid& g = grid_;
+  // The deposition kernel spreads the top layer of the pile into the empty
+  // cells above the surface; that solid belongs to the material below, so in
+  // each column it is folded down into the first cell holding material (as the
+  // kernel folds weight back at the walls). Then phi, the packing of the
+  // material part of a cell, is solid / fill.
+  for (int j = 0; j < g.ny; ++j)
+    for (int i = 0; i < g.nx; ++i) {
+      double carried = 0;
+      for (int k = g.nz - 1; k >= 0; --k) {
+        const size_t c = g.cell(i, j, k);
+        const double solid = solid_fraction[c] + carried;
+        if (state_.fill[c] <= kMinFillForPhi) {
+          carried = solid;
+          continue;
+        }
+        carried = 0;
+        state_.phi[c] = std::min(kPhiMax, solid / state_.fill[c]);
+      }
+    }
 }
 
 void ContinuumSolver::nudge_surface(const std::vector<double>& solid_fraction, double reference_phi, double weight) {

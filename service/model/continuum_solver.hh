@@ -88,7 +88,9 @@ class ContinuumSolver {
 
   // --- coupling to the particles ---
   /// Feeds the particles' deposited solid fraction (solid volume / cell volume,
-  /// per cell) back: phi = solid / fill, at most the densest packing.
+  /// per cell) back: phi = solid / fill, at most the densest packing; solid
+  /// deposited in empty cells above the surface counts in the first cell below
+  /// that holds material. Empty cells keep their phi.
   void set_packing_fraction(const std::vector<double>& solid_fraction);
   /// Moves the level set the fraction `weight` (0..1) toward the smoothed
   /// surface of the particle pile: the contour where the deposited solid

@@ -48,7 +48,7 @@ struct YieldParams {
   double phi_0 = 0.60;    ///< reference packing fraction
   double mu_min = 0.05;   ///< lower clamp of mu_y
   double mu_max = 1.0;    ///< upper clamp of mu_y
-  double phi_sep = 0.50;  ///< below it the material is disconnected: no stress
+  double phi_sep = 0.45;  ///< below it the material is disconnected: no stress (the loose top layer of a DEM pile reads 0.47)
   bool rate_dependent = false;  ///< enable mu(I): mu = mu_y + (mu_2 - mu_y) / (I_0 / I + 1)
   double mu_2 = 0.9;            ///< mu(I) limit at large inertial number
   double inertial_i0 = 0.3;     ///< I_0 of mu(I)
