@@ -62,14 +62,14 @@ Progress::~Progress() {
   }
 }
 
-void Progress::update(double sim_time, double wall_seconds) {
+void Progress::update(double sim_time, double wall_seconds, const std::string& detail) {
   const double interval = mode_ == Mode::Bar ? kBarInterval : line_interval_;
-  if (mode_ != Mode::Quiet && wall_seconds - last_draw_ >= interval) draw(sim_time, wall_seconds);
+  if (mode_ != Mode::Quiet && wall_seconds - last_draw_ >= interval) draw(sim_time, wall_seconds, detail);
 }
 
-void Progress::finish(double sim_time, double wall_seconds) {
+void Progress::finish(double sim_time, double wall_seconds, const std::string& detail) {
   if (mode_ == Mode::Quiet) return;
-  draw(sim_time, wall_seconds);
+  draw(sim_time, wall_seconds, detail);
   if (line_open_) {
     std::fputc('\n', out_);
     std::fflush(out_);
@@ -77,15 +77,17 @@ void Progress::finish(double sim_time, double wall_seconds) {
   }
 }
 
-void Progress::draw(double sim_time, double wall_seconds) {
+void Progress::draw(double sim_time, double wall_seconds, const std::string& detail) {
   last_draw_ = wall_seconds;
+  const std::string tail = detail.empty() ? "" : "  " + detail;
   if (mode_ == Mode::Bar) {
     // \r back to the line start, ESC[K clears what the previous bar left.
-    std::fprintf(out_, "\r%s\x1b[K", format_progress_bar(sim_time, duration_, wall_seconds).c_str());
+    std::fprintf(out_, "\r%s%s\x1b[K", format_progress_bar(sim_time, duration_, wall_seconds).c_str(), tail.c_str());
     std::fflush(out_);
     line_open_ = true;
   } else if (mode_ == Mode::Lines) {
-    logger("cli")->info("progress: {}", format_progress_line(sim_time, duration_, wall_seconds));
+    logger("cli")->info("progress: {}{}", format_progress_line(sim_time, duration_, wall_seconds),
+                        detail.empty() ? "" : ", " + detail);
   }
 }
 

@@ -27,13 +27,14 @@ class Progress {
   Progress& operator=(const Progress&) = delete;
 
   /// The run has reached `sim_time` (tau) after `wall_seconds` of stepping.
-  /// Redraws at most every 0.1 s (bar) or line_interval s (lines).
-  void update(double sim_time, double wall_seconds);
+  /// Redraws at most every 0.1 s (bar) or line_interval s (lines). `detail`
+  /// (e.g. "14000 in, 784 out") is appended to the output when not empty.
+  void update(double sim_time, double wall_seconds, const std::string& detail = "");
   /// Final report at the end of a run (always drawn, bar then ends its line).
-  void finish(double sim_time, double wall_seconds);
+  void finish(double sim_time, double wall_seconds, const std::string& detail = "");
 
  private:
-  void draw(double sim_time, double wall_seconds);
+  void draw(double sim_time, double wall_seconds, const std::string& detail);
 
   Mode mode_;
   double duration_;

@@ -3,7 +3,10 @@
 #include <chrono>
 #include <cmath>
 #include <csignal>
+#include <cstdlib>
 #include <exception>
+#include <filesystem>
+#include <limits>
 #include <memory>
 
 #include <fmt/format.h>
@@ -14,7 +17,8 @@
 #include "cli/summary_json.hh"
 #include "io/scene_file.hh"
 #include "io/session_writer.hh"
-#include "model/continuum_solver.hh"
+#include "cli/run_model.hh"
+#include "io/packing_cache.hh"
 #include "model/errors.hh"
 
 namespace granflow {
@@ -40,57 +44,130 @@ class Stopwatch {
   Clock::time_point start_ = Clock::now();
 };
 
-void record_frame(SessionWriter& writer, const ContinuumSolver& solver) {
+void record_frame(SessionWriter& writer, const RunModel& model) {
+  const ContinuumSolver& solver = model.continuum();
   const std::vector<double> velocity = solver.cell_velocity();
   writer.append({.time = solver.time(),
                  .step = solver.steps(),
                  .phi = solver.phi(),
                  .velocity = velocity,
                  .stress = solver.stress(),
-                 .surface = solver.level_set()});
+                 .surface = solver.level_set(),
+                 .discharged = model.discharged(),
+                 .particles_in = model.particles_in()});
   logger("io")->debug("frame {} at t = {:.6g} tau (step {})", writer.frames() - 1, solver.time(), solver.steps());
 }
 
-std::string phases_text(const PhaseTimings& t) {
+void record_particles(SessionWriter& writer, const RunModel& model) {
+  writer.append_particles(model.time(), model.continuum().steps(), *model.particles());
+  logger("io")->debug("particle snapshot {} at t = {:.6g} tau ({} particles)", writer.snapshots() - 1, model.time(),
+                      model.particles_in());
+}
+
+std::string phases_text(const std::vector<std::pair<std::string, double>>& phases) {
   std::string out;
-  for (size_t i = 0; i < t.names().size(); ++i)
-    out += fmt::format("{}{} {:.3g} s", i ? ", " : "", t.names()[i], t.seconds()[i]);
+  for (const auto& [name, seconds] : phases) out += fmt::format("{}{} {:.3g} s", out.empty() ? "" : ", ", name, seconds);
   return out.empty() ? "none" : out;
 }
 
-/// The stepping part of a run, from the solver's construction on; fills `summary`.
-void run_solver(const RunOptions& o, const Scene& scene, RunSummary& summary,
-                std::unique_ptr<ContinuumSolver>& solver, std::unique_ptr<SessionWriter>& writer) {
-  auto model = logger("model");
-  solver = std::make_unique<ContinuumSolver>(scene);
-  const Grid& g = solver->grid();
-  model->info("grid {} x {} x {} cells, h = {:g} d, hy = {:g} d; c_p = {:.4g} d/tau, dt = {:.4g} tau", g.nx, g.ny,
-              g.nz, g.h, g.hy, solver->wave_speed(), solver->dt());
+/// The model the scene asks for: coupled from its packing (generated, cached,
+/// or read from a file), or the continuum alone.
+std::unique_ptr<RunModel> make_model(const Scene& scene) {
+  if (!scene.discrete.enabled) {
+    logger("model")->info("continuum alone (discrete.enabled = false)");
+    return std::make_unique<RunModel>(scene);
+  }
+  auto io = logger("io");
+  if (scene.packing.source != "generate") {
+    io->info("packing: reading {}", scene.packing.source);
+  } else {
+    const std::string dir = scene.packing.cache ? default_packing_cache_dir() : "";
+    const std::string entry = dir.empty() ? "" : packing_cache_file(packing_request(scene), dir);
+    if (!entry.empty() && std::filesystem::exists(entry))
+      io->info("packing: seed {} from the cache {}", scene.packing.seed, entry);
+    else
+      io->info("packing: generating seed {} (not cached{}): this may take a few seconds (~10 s for 80k particles)",
+               scene.packing.seed, dir.empty() ? "" : ", will be stored in " + dir);
+  }
+  const Stopwatch clock;
+  Particles particles = initial_packing(scene, default_packing_cache_dir());
+  io->info("packing: {} particles in {:.3g} s", particles.size(), clock.seconds());
+  return std::make_unique<RunModel>(scene, std::move(particles));
+}
+
+/// "12345 in, 678 out" for the progress output of a coupled run; "" otherwise.
+std::string particle_counts(const RunModel& model) {
+  return model.coupled() ? fmt::format("{} in, {} out", model.particles_in(), model.discharged()) : std::string();
+}
+
+/// The stepping part of a run, from the model's construction on; fills `summary`.
+void run_model(const RunOptions& o, const Scene& scene, RunSummary& summary, std::unique_ptr<RunModel>& model,
+               std::unique_ptr<SessionWriter>& writer) {
+  auto log = logger("model");
+  model = make_model(scene);
+  const ContinuumSolver& solver = model->continuum();
+  const Grid& g = solver.grid();
+  log->info("grid {} x {} x {} cells, h = {:g} d, hy = {:g} d; c_p = {:.4g} d/tau, dt = {:.4g} tau", g.nx, g.ny, g.nz,
+            g.h, g.hy, solver.wave_speed(), solver.dt());
 
   const Stopwatch relax_clock;
-  const EquilibriumReport relax = solver->relax_to_equilibrium();
+  const EquilibriumReport relax = model->relax_to_equilibrium();
   summary.relax_steps = relax.steps;
   summary.relax_residual = relax.residual;
   summary.relax_converged = relax.converged;
-  model->info("initial equilibrium: {} relaxation steps, bulk residual {:.3g} ({}), {:.3g} s", relax.steps,
-              relax.residual, relax.converged ? "converged" : "NOT converged", relax_clock.seconds());
+  log->info("initial equilibrium: {} relaxation steps, bulk residual {:.3g} ({}), {:.3g} s", relax.steps,
+            relax.residual, relax.converged ? "converged" : "NOT converged", relax_clock.seconds());
 
+  // Particle snapshots: coupled runs that record a session, every --particles-every.
+  double snapshot_every = o.particles_every;
+  if (snapshot_every > 0 && (!model->coupled() || o.out.empty())) {
+    logger("cli")->warn("--particles-every ignored: {}", model->coupled() ? "no --out session" : "no particles "
+                                                                                                 "(discrete.enabled = false)");
+    snapshot_every = 0;
+  }
   if (!o.out.empty()) {
-    writer = std::make_unique<SessionWriter>(o.out, g, scene_to_toml(scene));
-    logger("io")->info("recording to {} every {:g} tau", o.out, o.frame_every);
-    record_frame(*writer, *solver);
+    ParticleRecording recording;
+    if (model->coupled()) {
+      recording.max_particles = std::max(1L, model->particles_initial());  // recycling keeps the count
+      recording.box[0] = scene.container.width;
+      recording.box[1] = scene.container.depth;
+      recording.box[2] = scene.container.height;
+      if (const char* user = std::getenv("USER"); user && *user) recording.author = user;
+      recording.creator_version = GRANFLOW_VERSION;
+    }
+    writer = std::make_unique<SessionWriter>(o.out, g, scene_to_toml(scene), model->coupled() ? &recording : nullptr);
+    logger("io")->info("recording to {} every {:g} tau{}", o.out, o.frame_every,
+                       snapshot_every > 0 ? fmt::format(", particles every {:g} tau", snapshot_every) : "");
+    record_frame(*writer, *model);
+    if (snapshot_every > 0) record_particles(*writer, *model);
   }
 
-  const long frames = std::max(0L, static_cast<long>(std::ceil(o.duration / o.frame_every - 1e-9)));
+  // Frames at k * frame_every and snapshots at s * snapshot_every (both capped at
+  // the duration): advance to whichever is next, record what is due there.
+  const auto count = [&](double every) {
+    return every > 0 ? std::max(0L, static_cast<long>(std::ceil(o.duration / every - 1e-9))) : 0L;
+  };
+  const long frames = count(o.frame_every), snapshots = count(snapshot_every);
+  constexpr double kNever = std::numeric_limits<double>::infinity();
   const Stopwatch clock;
   Progress progress(Progress::mode_for_stderr(o.quiet), o.duration);
-  for (long k = 1; k <= frames; ++k) {
-    solver->advance_to(std::min(k * o.frame_every, o.duration));
-    if (writer) record_frame(*writer, *solver);
-    progress.update(solver->time(), clock.seconds());
+  for (long k = 1, s = 1; k <= frames || s <= snapshots;) {
+    const double t_frame = k <= frames ? std::min(k * o.frame_every, o.duration) : kNever;
+    const double t_snapshot = s <= snapshots ? std::min(s * snapshot_every, o.duration) : kNever;
+    const double t = std::min(t_frame, t_snapshot);
+    model->advance_to(t);
+    if (t_frame <= t) {
+      if (writer) record_frame(*writer, *model);
+      ++k;
+    }
+    if (t_snapshot <= t) {
+      record_particles(*writer, *model);
+      ++s;
+    }
+    progress.update(model->time(), clock.seconds(), particle_counts(*model));
     if (g_signal) throw Interrupted(g_signal);
   }
-  progress.finish(solver->time(), clock.seconds());
+  progress.finish(model->time(), clock.seconds(), particle_counts(*model));
 }
 
 }  // namespace
@@ -112,6 +189,10 @@ CLI::App* add_run_command(CLI::App& app, RunOptions& o) {
   cmd->add_option("--frame-every", o.frame_every, "Sim time between recorded frames, tau")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
+  cmd->add_option("--particles-every", o.particles_every,
+                  "Sim time between particle snapshots in the session (H5MD), tau; 0 = none")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
   cmd->add_option("--summary-json", o.summary_json, "Write a JSON summary of the run here")->type_name("FILE");
   cmd->add_flag("-q,--quiet", o.quiet, "No progress output (and log level warn unless --log-level is given)");
   cmd->add_option("--log-level", o.log_level, "Log level of all subsystems (cli, io, model)")
@@ -120,7 +201,8 @@ CLI::App* add_run_command(CLI::App& app, RunOptions& o) {
       ->each([&o](const std::string&) { o.log_level_given = true; });
   cmd->footer(
       "Example:\n  granflow run config/silo_seed.toml --duration 20 --set orifice.width=6.5 --out silo.h5 "
-      "--summary-json silo.json");
+      "--summary-json silo.json\n"
+      "  granflow run config/silo_w40.toml --duration 5 --out w40.h5 --particles-every 0.5");
   return cmd;
 }
 
@@ -139,11 +221,11 @@ int run_command(const RunOptions& o) {
   RunSummary summary;
   summary.scene = scene.name;
   if (!o.out.empty()) summary.out = o.out;
-  std::unique_ptr<ContinuumSolver> solver;
+  std::unique_ptr<RunModel> model;
   std::unique_ptr<SessionWriter> writer;
   std::exception_ptr failure;
   try {
-    run_solver(o, scene, summary, solver, writer);
+    run_model(o, scene, summary, model, writer);
     if (writer) writer->close();
   } catch (const std::exception& e) {
     summary.status = e.what();
@@ -153,16 +235,27 @@ int run_command(const RunOptions& o) {
   std::signal(SIGTERM, SIG_DFL);
 
   summary.wall_seconds = wall.seconds();
-  if (writer) summary.frames = writer->frames();
+  if (writer) summary.frames = writer->frames(), summary.snapshots = writer->snapshots();
   writer.reset();  // close the session (the frames written so far stay) before reporting
-  if (solver) {
-    summary.sim_time = solver->time();
-    summary.continuum_steps = solver->steps();
-    summary.dt = solver->dt();
-    summary.discharged_mass = solver->discharged_mass();
-    const PhaseTimings& t = solver->timings();
-    for (size_t i = 0; i < t.names().size(); ++i) summary.phases.emplace_back(t.names()[i], t.seconds()[i]);
-    logger("model")->info("phases: {}", phases_text(t));
+  if (model) {
+    const ContinuumSolver& solver = model->continuum();
+    summary.sim_time = solver.time();
+    summary.continuum_steps = solver.steps();
+    summary.dt = solver.dt();
+    summary.discharged_mass = solver.discharged_mass();
+    summary.phi_mean = model->phi_mean();
+    if (model->coupled()) {
+      summary.particles_initial = model->particles_initial();
+      summary.particles_final = model->particles_in();
+      summary.discharged = model->discharged();
+      summary.discrete_steps = model->discrete_steps();
+      summary.max_overlap = model->max_overlap();
+      logger("model")->info("particles: {} at t = 0, {} now, {} discharged; {} discrete steps, max overlap {:.3g} d",
+                            model->particles_initial(), model->particles_in(), model->discharged(),
+                            model->discrete_steps(), model->max_overlap());
+    }
+    summary.phases = model->phases();
+    logger("model")->info("phases: {}", phases_text(summary.phases));
   }
   if (!o.summary_json.empty()) {
     try {
@@ -175,8 +268,10 @@ int run_command(const RunOptions& o) {
   }
   if (failure) std::rethrow_exception(failure);
 
-  cli->info("done: t = {:.4g} tau, {} steps, {} frames, {:.3g} s wall ({:.3g} tau/s)", summary.sim_time,
-            summary.continuum_steps, summary.frames, summary.wall_seconds,
+  cli->info("done: t = {:.4g} tau, {} steps, {} frames{}, {:.3g} s wall ({:.3g} tau/s)", summary.sim_time,
+            summary.continuum_steps, summary.frames,
+            summary.discharged ? fmt::format(", {} particles discharged", *summary.discharged) : "",
+            summary.wall_seconds,
             summary.wall_seconds > 0 ? summary.sim_time / summary.wall_seconds : 0.0);
   return 0;
 }

@@ -1,7 +1,9 @@
 // `granflow run`: a headless batch run of one scene. Loads and validates the
-// scene (with --set overrides), builds the continuum solver, relaxes it to the
-// initial equilibrium, then steps to --duration, recording a frame every
-// --frame-every tau to the --out session file (frame 0 at t = 0), showing
+// scene (with --set overrides), builds the model (coupled from the scene's
+// packing, or the continuum alone when discrete.enabled = false), relaxes it to
+// the initial equilibrium, then steps to --duration, recording a frame every
+// --frame-every tau to the --out session file (frame 0 at t = 0) and, for
+// coupled runs, a particle snapshot every --particles-every tau, showing
 // progress, and finally writes the --summary-json.
 #pragma once
 
@@ -20,6 +22,7 @@ struct RunOptions {
   std::vector<std::string> sets;   ///< --set section.key=value overrides, in order
   std::string out;                 ///< session file (HDF5); empty: record nothing
   double frame_every = 0.1;        ///< sim time between recorded frames, tau
+  double particles_every = 0.0;    ///< sim time between particle snapshots, tau; 0 = none
   std::string summary_json;        ///< summary file; empty: none
   bool quiet = false;              ///< no progress output; log level warn unless --log-level
   std::string log_level = "info";  ///< spdlog level name

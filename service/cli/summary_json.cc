@@ -66,7 +66,14 @@ std::string summary_to_json(const RunSummary& s) {
   field("relax_converged", json_optional(s.relax_converged));
   field("frames", fmt::format("{}", s.frames));
   field("out", json_optional(s.out));
+  field("snapshots", fmt::format("{}", s.snapshots));
   field("discharged_mass", json_optional(s.discharged_mass));
+  field("phi_mean", json_optional(s.phi_mean));
+  field("particles_initial", json_optional(s.particles_initial));
+  field("particles_final", json_optional(s.particles_final));
+  field("discharged", json_optional(s.discharged));
+  field("discrete_steps", json_optional(s.discrete_steps));
+  field("max_overlap", json_optional(s.max_overlap));
   field("phases", phases);
   return out + "\n}\n";
 }

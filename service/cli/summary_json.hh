@@ -3,8 +3,13 @@
 //   scene, status ("ok", or the error message), sim_time (tau), wall_seconds,
 //   continuum_steps, dt (tau, the step size at the end), relax_steps,
 //   relax_residual, relax_converged, frames (written to the session), out (the
-//   session path or null), discharged_mass (m), phases {name: wall seconds}.
-// A value that is not known (the run failed before it) is null.
+//   session path or null), snapshots (particle snapshots written),
+//   discharged_mass (m), phi_mean (mean phi of the cells full of material);
+//   coupled runs: particles_initial, particles_final, discharged (counts),
+//   discrete_steps, max_overlap (d; after the last relaxation);
+//   phases {name: wall seconds} (continuum phases, then advect, relax, deposit).
+// A value that is not known (the run failed before it, or a continuum-alone
+// run has no particles) is null.
 #pragma once
 
 #include <optional>
@@ -27,7 +32,14 @@ struct RunSummary {
   std::optional<bool> relax_converged;   ///< whether it reached the tolerance
   long frames = 0;                       ///< frames written to the session file
   std::optional<std::string> out;        ///< session file, if any
+  long snapshots = 0;                    ///< particle snapshots written to the session file
   std::optional<double> discharged_mass;  ///< mass out through the orifice, m
+  std::optional<double> phi_mean;         ///< mean phi over cells with fill >= 1 at the end
+  std::optional<long> particles_initial;  ///< coupled: particles at t = 0
+  std::optional<long> particles_final;    ///< coupled: particles in the container at the end
+  std::optional<long> discharged;         ///< coupled: particles out through the orifice
+  std::optional<long> discrete_steps;     ///< coupled: discrete steps since t = 0
+  std::optional<double> max_overlap;      ///< coupled: largest overlap after the last relaxation, d
   std::vector<std::pair<std::string, double>> phases;  ///< wall seconds per step phase
 };
 

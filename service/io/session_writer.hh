@@ -18,6 +18,24 @@
 // of 1024 frames. append() writes the fields first and time/step last, then
 // flushes the file, so a writer killed at any moment leaves a readable file whose
 // /frames/time length counts the complete frames.
+//
+// Coupled runs (a ParticleRecording given) add, per frame,
+//   /frames/discharged   [T]  int64, cumulative count out through the orifice
+//   /frames/particles_in [T]  int64, count in the container
+// and particle snapshots in H5MD 1.1 layout (append_particles()):
+//   /h5md                       attr version = [1, 1]; groups author (attr name),
+//                               creator (attrs name, version)
+//   /particles/all/box          attrs dimension = 3, boundary = [none, periodic, none];
+//                               dataset edges [3] (width, depth, height), d
+//   /particles/all/position/value [S][Nmax][3] float32, d, NaN rows absent
+//   /particles/all/id/value       [S][Nmax]    int64, -1 absent
+//   /particles/all/diameter/value [S][Nmax]    float32, d, NaN absent
+//   /particles/all/<element>/step [S] int64, time [S] float64 (tau): one pair,
+//                               hard-linked into the three elements
+// Nmax = the initial count; the particles present fill rows 0..n-1 (storage
+// order, follow a particle by its id). Values are chunked one snapshot per
+// chunk and compressed; step and time are written last, then the file is
+// flushed, so the length of .../position/time counts the complete snapshots.
 #pragma once
 
 #include <cstdint>
@@ -26,6 +44,7 @@
 #include <string>
 
 #include "model/grid.hh"
+#include "model/particles.hh"
 
 namespace granflow {
 
@@ -38,13 +57,25 @@ struct FrameView {
   std::span<const double> velocity;  ///< 3 per cell (vx, vy, vz), sqrt(g d)
   std::span<const double> stress;    ///< 6 per cell (xx yy zz yz xz xy), m g / d^2
   std::span<const double> surface;   ///< 1 per cell, level set, d
+  int64_t discharged = 0;            ///< coupled runs: cumulative particles out through the orifice
+  int64_t particles_in = 0;          ///< coupled runs: particles in the container
+};
+
+/// What a coupled run's session records of its particles.
+struct ParticleRecording {
+  int64_t max_particles = 0;   ///< Nmax: rows per snapshot (the initial count)
+  double box[3] = {0, 0, 0};   ///< container width, depth (periodic), height, d
+  std::string author = "unknown";   ///< /h5md/author name
+  std::string creator_version = ""; ///< /h5md/creator version (granflow's)
 };
 
 class SessionWriter {
  public:
   /// Creates (or truncates) `path` and writes /scene and /grid and the empty
   /// series. Throws OutputError naming the path and the HDF5 cause.
-  SessionWriter(const std::string& path, const Grid& grid, const std::string& scene_toml);
+  /// With `particles`, the coupled-run series and the H5MD particle groups too.
+  SessionWriter(const std::string& path, const Grid& grid, const std::string& scene_toml,
+                const ParticleRecording* particles = nullptr);
   /// Closes the file (errors at this point are swallowed; call close() to see them).
   ~SessionWriter();
   SessionWriter(const SessionWriter&) = delete;
@@ -55,10 +86,16 @@ class SessionWriter {
   /// std::logic_error if not, OutputError on an HDF5 failure.
   void append(const FrameView& frame);
 
+  /// Appends one particle snapshot at `time` (tau) and continuum `step`, and
+  /// flushes. Only for a session made with a ParticleRecording, and at most
+  /// max_particles particles (std::logic_error otherwise); OutputError on HDF5 failure.
+  void append_particles(double time, int64_t step, const Particles& particles);
+
   /// Flushes and closes the file; further append() calls are errors. Idempotent.
   void close();
 
   long frames() const;              ///< frames appended so far
+  long snapshots() const;           ///< particle snapshots appended so far
   const std::string& path() const;  ///< the session file
 
  private:

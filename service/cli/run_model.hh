@@ -1,0 +1,61 @@
+// RunModel: what `granflow run` steps, one interface over the two models: the
+// continuum alone (ContinuumSolver, scene.discrete.enabled = false) or the
+// coupled continuum/discrete model (CoupledModel, the default). The runner's
+// loop, recording and summary see only this, so there is one code path.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "model/continuum_solver.hh"
+#include "model/particles.hh"
+#include "model/scene.hh"
+
+namespace granflow {
+
+class CoupledModel;
+
+class RunModel {
+ public:
+  /// The continuum alone.
+  explicit RunModel(const Scene& scene);
+  /// The coupled model from the initial `particles` (a static packing).
+  RunModel(const Scene& scene, Particles particles);
+  ~RunModel();
+  RunModel(const RunModel&) = delete;
+  RunModel& operator=(const RunModel&) = delete;
+
+  /// Static equilibrium before t = 0 (for the coupled model phi and the
+  /// surface come from the particles first).
+  EquilibriumReport relax_to_equilibrium();
+  /// Steps until time() == t, tau.
+  void advance_to(double t);
+
+  bool coupled() const { return coupled_ != nullptr; }
+  const ContinuumSolver& continuum() const;
+  double time() const { return continuum().time(); }
+
+  // --- the particles (coupled runs; empty / 0 for the continuum alone) ---
+  /// The particles now; nullptr for the continuum alone.
+  const Particles* particles() const;
+  long particles_initial() const;  ///< count at t = 0
+  long particles_in() const;       ///< count in the container now
+  long discharged() const;         ///< cumulative count out through the orifice
+  long discrete_steps() const;     ///< discrete steps since t = 0
+  double max_overlap() const;      ///< largest overlap after the last relaxation, d
+
+  /// Wall seconds per named phase: the continuum's, then the discrete ones
+  /// (advect, relax, deposit) for the coupled model.
+  std::vector<std::pair<std::string, double>> phases() const;
+
+  /// Mean phi over the cells full of material (fill >= 1); NaN if there are none.
+  double phi_mean() const;
+
+ private:
+  std::unique_ptr<ContinuumSolver> continuum_;  ///< the continuum alone, or null
+  std::unique_ptr<CoupledModel> coupled_;       ///< the coupled model, or null
+};
+
+}  // namespace granflow
