@@ -37,7 +37,8 @@ TEST(Cli, HelpExitsZeroAndShowsDefaults) {
 
   const auto run = granflow({"run", "--help"});
   EXPECT_EQ(run.exit_code, 0) << run.err;
-  for (const char* s : {"--duration", "--set", "--out", "--frame-every", "--summary-json", "--quiet", "--log-level",
+  for (const char* s : {"--duration", "--set", "--out", "--frame-every", "--particles-every", "--summary-json",
+                        "--quiet", "--log-level",
                         "10", "0.1", "info", "Example"})
     EXPECT_NE(run.out.find(s), std::string::npos) << s << " not in:\n" << run.out;
 }

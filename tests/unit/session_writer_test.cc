@@ -1,6 +1,7 @@
 // SessionWriter: the HDF5 layout of docs/session.md, read back with the plain
 // HDF5 API; values land where [T][nz][ny][nx][c] says; a killed writer leaves a
-// readable file; HDF5 failures are quiet OutputErrors naming the file.
+// readable file; HDF5 failures are quiet OutputErrors naming the file; coupled
+// sessions add the particle counts per frame and H5MD particle snapshots.
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -178,6 +179,131 @@ TEST(SessionWriter, AppendAfterCloseIsAProgramError) {
   w.close();
   w.close();  // idempotent
   EXPECT_THROW(append(w, g, 0), std::logic_error);
+}
+
+/// `n` particles with recognisable values: particle i of snapshot s.
+Particles make_particles(int s, size_t n) {
+  Particles p;
+  for (size_t i = 0; i < n; ++i) p.add(s + 0.25 * i, 1.5, 10.0 + i, 0.9 + 0.01 * i, 100 + 7 * int64_t(i) + s);
+  return p;
+}
+
+ParticleRecording recording(int64_t nmax) {
+  ParticleRecording r;
+  r.max_particles = nmax;
+  r.box[0] = 40, r.box[1] = 8, r.box[2] = 50;
+  r.author = "tester";
+  r.creator_version = "9.9";
+  return r;
+}
+
+TEST(SessionWriter, CoupledSessionCountsAndH5mdSnapshots) {
+  test::TempDir tmp;
+  const std::string path = tmp.file("p.h5");
+  const Grid g = small_grid();
+  const ParticleRecording r = recording(5);
+  {
+    SessionWriter w(path, g, "", &r);
+    const Fields x = make_fields(g, 0);
+    for (int f = 0; f < 3; ++f)
+      w.append({.time = 0.5 * f, .step = 10L * f, .phi = x.phi, .velocity = x.velocity, .stress = x.stress,
+                .surface = x.surface, .discharged = f, .particles_in = 5 - f});
+    w.append_particles(0.0, 0, make_particles(0, 5));
+    w.append_particles(1.0, 20, make_particles(1, 3));  // two have left
+    EXPECT_EQ(w.snapshots(), 2);
+    EXPECT_THROW(w.append_particles(2.0, 30, make_particles(2, 6)), std::logic_error);  // more than Nmax
+    EXPECT_EQ(w.snapshots(), 2);
+  }
+
+  H5::H5File file(path, H5F_ACC_RDONLY);
+  EXPECT_EQ(test::read_all(file.openDataSet("/frames/discharged")), (std::vector<double>{0, 1, 2}));
+  EXPECT_EQ(test::read_all(file.openDataSet("/frames/particles_in")), (std::vector<double>{5, 4, 3}));
+  EXPECT_EQ(file.openDataSet("/frames/discharged").getTypeClass(), H5T_INTEGER);
+
+  // H5MD: version, author, creator, box.
+  H5::Group h5md = file.openGroup("/h5md");
+  std::vector<int> version(2);
+  h5md.openAttribute("version").read(H5::PredType::NATIVE_INT, version.data());
+  EXPECT_EQ(version, (std::vector<int>{1, 1}));
+  EXPECT_EQ(test::string_attr(h5md.openGroup("author"), "name"), "tester");
+  EXPECT_EQ(test::string_attr(h5md.openGroup("creator"), "name"), "granflow");
+  EXPECT_EQ(test::string_attr(h5md.openGroup("creator"), "version"), "9.9");
+  H5::Group box = file.openGroup("/particles/all/box");
+  EXPECT_EQ(test::int_attr(box, "dimension"), 3);
+  EXPECT_EQ(test::read_all(box.openDataSet("edges")), (std::vector<double>{40, 8, 50}));
+  H5::Attribute boundary = box.openAttribute("boundary");
+  EXPECT_EQ(boundary.getSpace().getSimpleExtentNpoints(), 3);
+
+  // Values: the present rows first, the absent ones NaN / -1.
+  const H5::DataSet pos = file.openDataSet("/particles/all/position/value");
+  EXPECT_EQ(test::dims(pos), (std::vector<hsize_t>{2, 5, 3}));
+  EXPECT_EQ(test::max_dims(pos), (std::vector<hsize_t>{H5S_UNLIMITED, 5, 3}));
+  EXPECT_EQ(test::chunk_dims(pos), (std::vector<hsize_t>{1, 5, 3}));
+  EXPECT_TRUE(test::has_deflate(pos));
+  const std::vector<double> xyz = test::read_all(pos);
+  const std::vector<double> id = test::read_all(file.openDataSet("/particles/all/id/value"));
+  const std::vector<double> dia = test::read_all(file.openDataSet("/particles/all/diameter/value"));
+  for (int s = 0; s < 2; ++s) {
+    const Particles p = make_particles(s, s == 0 ? 5 : 3);
+    for (size_t i = 0; i < 5; ++i) {
+      SCOPED_TRACE(testing::Message() << "snapshot " << s << " row " << i);
+      const size_t at = 5 * s + i;
+      if (i < p.size()) {
+        EXPECT_FLOAT_EQ(xyz[3 * at], float(p.x[i]));
+        EXPECT_FLOAT_EQ(xyz[3 * at + 1], float(p.y[i]));
+        EXPECT_FLOAT_EQ(xyz[3 * at + 2], float(p.z[i]));
+        EXPECT_EQ(id[at], double(p.id[i]));
+        EXPECT_FLOAT_EQ(dia[at], float(p.diameter[i]));
+      } else {
+        for (int c = 0; c < 3; ++c) EXPECT_TRUE(std::isnan(xyz[3 * at + c]));
+        EXPECT_EQ(id[at], -1.0);
+        EXPECT_TRUE(std::isnan(dia[at]));
+      }
+    }
+  }
+  // One step/time pair, seen from every element.
+  for (const char* element : {"position", "id", "diameter"}) {
+    SCOPED_TRACE(element);
+    const std::string base = std::string("/particles/all/") + element;
+    EXPECT_EQ(test::read_all(file.openDataSet(base + "/time")), (std::vector<double>{0.0, 1.0}));
+    EXPECT_EQ(test::read_all(file.openDataSet(base + "/step")), (std::vector<double>{0, 20}));
+  }
+}
+
+TEST(SessionWriter, ContinuumSessionHasNoParticleGroups) {
+  test::TempDir tmp;
+  const std::string path = tmp.file("c.h5");
+  {
+    SessionWriter w(path, small_grid(), "");
+    EXPECT_THROW(w.append_particles(0.0, 0, make_particles(0, 1)), std::logic_error);
+  }
+  H5::H5File file(path, H5F_ACC_RDONLY);
+  EXPECT_FALSE(file.nameExists("/frames/discharged"));
+  EXPECT_FALSE(file.nameExists("/frames/particles_in"));
+  EXPECT_FALSE(file.nameExists("/h5md"));
+  EXPECT_FALSE(file.nameExists("/particles"));
+}
+
+TEST(SessionWriter, KilledWriterLeavesTheFlushedSnapshots) {
+  test::TempDir tmp;
+  const std::string path = tmp.file("killed.h5");
+  const Grid g = small_grid();
+  const pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    const ParticleRecording r = recording(4);
+    SessionWriter w(path, g, "x", &r);
+    w.append_particles(0.0, 0, make_particles(0, 4));
+    w.append_particles(0.5, 5, make_particles(1, 2));
+    raise(SIGKILL);
+    _exit(0);
+  }
+  int status = 0;
+  ASSERT_EQ(waitpid(pid, &status, 0), pid);
+  ASSERT_TRUE(WIFSIGNALED(status));
+  H5::H5File file(path, H5F_ACC_RDONLY);
+  EXPECT_EQ(test::read_all(file.openDataSet("/particles/all/position/time")), (std::vector<double>{0, 0.5}));
+  EXPECT_EQ(test::dims(file.openDataSet("/particles/all/id/value")), (std::vector<hsize_t>{2, 4}));
 }
 
 }  // namespace
