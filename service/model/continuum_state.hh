@@ -35,8 +35,8 @@ struct ContinuumState {
   std::vector<double> phi;        ///< packing fraction of the material in the cell
   std::vector<double> level_set;  ///< signed distance to the free surface, d, negative in material
   std::vector<double> fill;       ///< fraction of the cell volume holding material, 0..1
-  /// 1 where the last stress update returned the stress to the yield surface
-  /// (plastic flow), else 0.
+  /// 1 where the last stress update found plastic flow (returned to the yield
+  /// surface at a plastic shear rate above 1e-3 / tau), else 0.
   std::vector<std::uint8_t> yielded;
 
   // --- clocks and boundary state ---

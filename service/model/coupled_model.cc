@@ -127,6 +127,7 @@ void CoupledModel::advect() {
   const size_t n = particles_.size();
   active_.assign(n, 1);
   last_active_ = 0;
+  const double rest_distance = discrete_.rest_speed * (continuum_.time() - time_of_discrete_);
   for (size_t p = 0; p < n; ++p) {
     const double dx = moved_.x[p], dy = moved_.y[p], dz = moved_.z[p];
     if (discrete_.skip_rest) {
@@ -134,7 +135,7 @@ void CoupledModel::advect() {
       const int i = std::clamp(int(particles_.x[p] / g.h), 0, g.nx - 1);
       const int j = std::clamp(int(particles_.y[p] / g.hy), 0, g.ny - 1);
       const int k = std::clamp(int(particles_.z[p] / g.h), 0, g.nz - 1);
-      if (moved < discrete_.rest_displacement && !yielded_[g.cell(i, j, k)]) {
+      if (moved < rest_distance && !yielded_[g.cell(i, j, k)]) {
         active_[p] = 0;
         continue;
       }

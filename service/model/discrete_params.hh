@@ -22,11 +22,11 @@ struct DiscreteParams {
   double max_interval = 5.0;
   double relaxation = 0.8;  ///< a: fraction of each overlap removed per sweep (spot model: 0.8)
   int sweeps = 5;           ///< relaxation sweeps per discrete step
-  /// Skip particles at rest: a particle whose accumulated displacement is
-  /// below rest_displacement and whose cell did not yield during the interval
-  /// is neither advected nor relaxed.
+  /// Skip particles at rest: a particle whose mean speed over the interval
+  /// (accumulated displacement / interval) is below rest_speed and whose cell
+  /// did not flow plastically during the interval is neither advected nor relaxed.
   bool skip_rest = true;
-  double rest_displacement = 1e-3;  ///< d per interval
+  double rest_speed = 0.005;  ///< d / tau (a tenth of the seed's push speed)
   /// Discharged particles are put back on the free surface (a run without end).
   bool recycle = false;
   int recycle_seed = 1;  ///< PRNG seed of the recycling positions (>= 0)

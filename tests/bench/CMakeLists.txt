@@ -9,3 +9,6 @@ set_target_properties(bench_discrete PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE
 add_executable(bench_packing bench_packing.cc)
 target_link_libraries(bench_packing PRIVATE granflow_model benchmark::benchmark)
 set_target_properties(bench_packing PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+add_executable(bench_coupled bench_coupled.cc)
+target_link_libraries(bench_coupled PRIVATE granflow_io granflow_model benchmark::benchmark)
+set_target_properties(bench_coupled PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)

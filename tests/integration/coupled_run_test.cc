@@ -53,7 +53,9 @@ TEST(CoupledRun, CountsSnapshotsAndSummaryAgree) {
   EXPECT_EQ(out[0], 0);
   for (size_t f = 0; f < time.size(); ++f) {
     EXPECT_EQ(in[f] + out[f], initial) << "frame " << f;  // verification 1: nothing lost or made
-    if (f) EXPECT_GE(out[f], out[f - 1]) << "frame " << f;
+    if (f) {
+      EXPECT_GE(out[f], out[f - 1]) << "frame " << f;
+    }
   }
   EXPECT_GT(out.back(), 0) << "nothing discharged in 1.5 tau";
 

@@ -54,7 +54,7 @@ inline void expect_same_scene(const Scene& a, const Scene& b) {
   EXPECT_EQ(a.discrete.relaxation, b.discrete.relaxation);
   EXPECT_EQ(a.discrete.sweeps, b.discrete.sweeps);
   EXPECT_EQ(a.discrete.skip_rest, b.discrete.skip_rest);
-  EXPECT_EQ(a.discrete.rest_displacement, b.discrete.rest_displacement);
+  EXPECT_EQ(a.discrete.rest_speed, b.discrete.rest_speed);
   EXPECT_EQ(a.discrete.recycle, b.discrete.recycle);
   EXPECT_EQ(a.discrete.recycle_seed, b.discrete.recycle_seed);
   EXPECT_EQ(a.discrete.surface_nudge, b.discrete.surface_nudge);
