@@ -16,7 +16,7 @@
 namespace granflow {
 namespace {
 
-const std::string kDemPacking = GRANFLOW_SOURCE_DIR "/../shared/reference/dem/packing_W40.txt";
+const std::string kDemPacking = GRANFLOW_SOURCE_DIR "/config/packings/packing_W40.txt";  // the DEM pile, shipped
 constexpr PackingContainer kW40{40, 8, 50};
 
 /// The DataError message of reading `text` as a packing, "" if it loads.
