@@ -4,6 +4,7 @@ add_library(granflow_io STATIC
   scene_overrides.cc
   scene_file.cc
   scene_toml.cc
+  quoted_string.cc
   hdf5_errors.cc
   packing_file.cc
   packing_cache.cc

@@ -5,6 +5,7 @@
 
 #include <fmt/format.h>
 
+#include "io/quoted_string.hh"
 #include "io/scene_file.hh"
 #include "io/scene_keys.hh"
 
@@ -21,30 +22,13 @@ std::string toml_real(double v) {
   return s;
 }
 
-/// A TOML basic string: quoted, with \\, \" and control characters escaped.
-std::string toml_string(const std::string& s) {
-  std::string out = "\"";
-  for (unsigned char c : s) {
-    switch (c) {
-      case '"': out += "\\\""; break;
-      case '\\': out += "\\\\"; break;
-      case '\n': out += "\\n"; break;
-      case '\t': out += "\\t"; break;
-      case '\r': out += "\\r"; break;
-      default:
-        if (c < 0x20 || c == 0x7f) out += fmt::format("\\u{:04X}", c);
-        else out += static_cast<char>(c);
-    }
-  }
-  return out + "\"";
-}
 
 std::string value_text(const SceneKey& k, Scene& s) {
   switch (k.kind) {
     case KeyKind::Real: return toml_real(*k.real(s));
     case KeyKind::Integer: return fmt::format("{}", *k.integer(s));
     case KeyKind::Boolean: return *k.boolean(s) ? "true" : "false";
-    case KeyKind::String: return toml_string(*k.text(s));
+    case KeyKind::String: return quoted_string(*k.text(s));
     case KeyKind::Profile: {
       std::string out = "[";
       for (const auto& [z, phi] : *k.profile(s))
