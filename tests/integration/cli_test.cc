@@ -10,25 +10,17 @@
 #include "io/scene_file.hh"
 #include "model/grid.hh"
 #include "support/h5_read.hh"
-#include "support/process.hh"
+#include "integration/run_binaries.hh"
 #include "support/temp_dir.hh"
 
 namespace granflow {
 namespace {
 
-const std::string kBin = GRANFLOW_BIN;
 const std::string kColumn = GRANFLOW_SOURCE_DIR "/config/tests/column_small.toml";
 
-test::ProcessResult granflow(std::vector<std::string> args) {
-  args.insert(args.begin(), kBin);
-  return test::run_process(args);
-}
+using test::granflow;
+using test::python;
 
-/// Runs `python3 -c code args...`; exit 0 when its asserts hold.
-test::ProcessResult python(const std::string& code, std::vector<std::string> args) {
-  args.insert(args.begin(), {PYTHON3, "-c", code});
-  return test::run_process(args);
-}
 
 TEST(Cli, HelpExitsZeroAndShowsDefaults) {
   const auto top = granflow({"--help"});

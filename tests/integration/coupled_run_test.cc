@@ -10,25 +10,18 @@
 #include <vector>
 
 #include "support/h5_read.hh"
-#include "support/process.hh"
+#include "integration/run_binaries.hh"
 #include "support/temp_dir.hh"
 
 namespace granflow {
 namespace {
 
-const std::string kBin = GRANFLOW_BIN;
 const std::string kW40 = GRANFLOW_SOURCE_DIR "/config/silo_w40.toml";
 const std::string kColumn = GRANFLOW_SOURCE_DIR "/config/tests/column_small.toml";
 
-test::ProcessResult granflow(std::vector<std::string> args) {
-  args.insert(args.begin(), kBin);
-  return test::run_process(args);
-}
+using test::granflow;
+using test::python;
 
-test::ProcessResult python(const std::string& code, std::vector<std::string> args) {
-  args.insert(args.begin(), {PYTHON3, "-c", code});
-  return test::run_process(args);
-}
 
 TEST(CoupledRun, CountsSnapshotsAndSummaryAgree) {
   // silo_w40 (the DEM pile, 14,784 particles) for 1.5 tau: particles start to
