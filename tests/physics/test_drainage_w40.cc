@@ -1,6 +1,6 @@
 // Verification 5 of issue 3: drainage of the DEM reference silo (W = 40 d,
-// depth 8, slot 6 d, from the LAMMPS packing packing_W40.txt; the scene of
-// config/silo_w40.toml built in code). Before any calibration the discharge
+// depth 8, slot 6 d, from the LAMMPS packing packing_W40.txt: the shipped
+// scene config/silo_w40.toml). Before any calibration the discharge
 // rate must become steady (the two halves of 5-20 tau within 10 % of each
 // other) and lie within a factor 1.5 of the DEM's 72.3 particles per tau; the
 // flowing zone must widen with height (DEM: FWHM of -v_z 4.4, 8.5 and 16.1 d
@@ -10,21 +10,11 @@
 #include <cmath>
 
 #include "io/packing_file.hh"
+#include "io/scene_file.hh"
 #include "model/coupled_model.hh"
 
 namespace granflow {
 namespace {
-
-Scene silo_w40() {
-  Scene s;
-  s.name = "silo_w40";
-  s.container = {40.0, 8.0, 50.0};
-  s.grid.h = 2.5;
-  s.material.fill_height = 42.2;
-  s.walls.mu = s.walls.base_mu = 0.5;
-  s.orifice = {20.0, 6.0, true};
-  return s;
-}
 
 /// Least-squares slope of the cumulative count over [t0, t1], from the record
 /// (time, cumulative count) sampled at the given times.
@@ -61,8 +51,8 @@ double fwhm(const std::vector<double>& v, double dx) {
 }
 
 TEST(DrainageW40, SteadyDischargeNearDemAndWideningFlowZone) {
-  const Scene s = silo_w40();
-  Particles packing = read_packing_file(GRANFLOW_SOURCE_DIR "/config/packings/packing_W40.txt", {40.0, 8.0, 50.0});
+  const Scene s = load_scene(GRANFLOW_SOURCE_DIR "/config/silo_w40.toml");
+  Particles packing = read_packing_file(s.packing.source, {s.container.width, s.container.depth, s.container.height});
   ASSERT_EQ(packing.size(), 14784u);
   CoupledModel model(s, std::move(packing));
   model.relax_to_equilibrium();
