@@ -8,7 +8,8 @@ add_library(granflow_io STATIC
   hdf5_errors.cc
   packing_file.cc
   packing_cache.cc
-  session_writer.cc)
+  session_writer.cc
+  dem_reference.cc)
 target_include_directories(granflow_io PUBLIC ${CMAKE_SOURCE_DIR}/service)
 target_link_libraries(granflow_io
   PUBLIC granflow_model tomlplusplus::tomlplusplus HDF5::HDF5 fmt::fmt)
