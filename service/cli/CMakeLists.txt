@@ -6,7 +6,8 @@ add_library(granflow_cli STATIC
   summary_json.cc
   run_model.cc
   run_command.cc
-  scene_command.cc)
+  scene_command.cc
+  compare_command.cc)
 target_include_directories(granflow_cli PUBLIC ${CMAKE_SOURCE_DIR}/service)
 target_compile_definitions(granflow_cli PRIVATE GRANFLOW_VERSION="${PROJECT_VERSION}")
 target_link_libraries(granflow_cli PUBLIC granflow_io granflow_model spdlog::spdlog CLI11::CLI11 fmt::fmt)

@@ -1,6 +1,7 @@
 // granflow: headless batch runs of the granular-flow model.
 //
-// Subcommands: run (a headless batch run), scene (validate and print a scene).
+// Subcommands: run (a headless batch run), scene (validate and print a scene),
+// compare (a session against a DEM reference, docs/compare.md).
 //
 // Example run (the drainage seed scene for 20 tau, a narrower orifice, recorded):
 //   build/bin/granflow run config/silo_seed.toml --duration 20 --set orifice.width=6.5
@@ -20,6 +21,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "cli/compare_command.hh"
 #include "cli/logging.hh"
 #include "cli/run_command.hh"
 #include "cli/scene_command.hh"
@@ -56,6 +58,8 @@ int main(int argc, char** argv) {
   CLI::App* run_cmd = granflow::add_run_command(app, run);
   granflow::SceneOptions scene;
   CLI::App* scene_cmd = granflow::add_scene_command(app, scene);
+  granflow::CompareOptions compare;
+  CLI::App* compare_cmd = granflow::add_compare_command(app, compare);
 
   try {
     app.parse(argc, argv);
@@ -67,6 +71,7 @@ int main(int argc, char** argv) {
   try {
     if (run_cmd->parsed()) return granflow::run_command(run);
     if (scene_cmd->parsed()) return granflow::scene_command(scene);
+    if (compare_cmd->parsed()) return granflow::compare_command(compare);
     return 64;
   } catch (const granflow::Interrupted& e) {
     report(e);

@@ -9,7 +9,9 @@ add_library(granflow_io STATIC
   packing_file.cc
   packing_cache.cc
   session_writer.cc
-  dem_reference.cc)
+  session_reader.cc
+  dem_reference.cc
+  dem_comparison.cc)
 target_include_directories(granflow_io PUBLIC ${CMAKE_SOURCE_DIR}/service)
 target_link_libraries(granflow_io
   PUBLIC granflow_model tomlplusplus::tomlplusplus HDF5::HDF5 fmt::fmt)

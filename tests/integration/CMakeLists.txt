@@ -1,7 +1,7 @@
 # Integration tests: the real granflow binary as a child process.
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 
-add_executable(granflow_integration_tests cli_test.cc coupled_run_test.cc)
+add_executable(granflow_integration_tests cli_test.cc coupled_run_test.cc compare_test.cc)
 target_compile_definitions(granflow_integration_tests PRIVATE
   GRANFLOW_BIN="$<TARGET_FILE:granflow>"
   GRANFLOW_SOURCE_DIR="${CMAKE_SOURCE_DIR}"

@@ -10,7 +10,8 @@ add_executable(granflow_unit_tests
   summary_json_test.cc
   packing_file_test.cc
   packing_cache_test.cc
-  dem_reference_test.cc)
+  dem_reference_test.cc
+  dem_comparison_test.cc)
 target_compile_definitions(granflow_unit_tests PRIVATE
   GRANFLOW_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
   PYTHON3="${Python3_EXECUTABLE}")

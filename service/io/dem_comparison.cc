@@ -1,0 +1,190 @@
+#include "io/dem_comparison.hh"
+
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "model/errors.hh"
+
+namespace granflow {
+
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+bool finite(double v) { return std::isfinite(v); }
+
+/// Accumulates sum (m - d)^2 and sum d^2 for a relative L2 error.
+struct L2 {
+  double diff = 0, ref = 0;
+  int cells = 0;
+  void add(double m, double d) {
+    diff += (m - d) * (m - d);
+    ref += d * d;
+  }
+  Metric metric() const {
+    Metric out;
+    out.cells = cells;
+    if (cells > 0) out.value = ref > 0 ? std::sqrt(diff / ref) : (diff > 0 ? INFINITY : 0.0);
+    return out;
+  }
+};
+
+}  // namespace
+
+GridMapping map_geometry(const SessionGrid& g, const DemFields& dem) {
+  for (int a = 0; a < 3; ++a)
+    if (g.origin[a] != 0)
+      throw DataError(fmt::format("the session grid's origin is ({}, {}, {}) d, not 0, 0, 0 like the reference",
+                                  g.origin[0], g.origin[1], g.origin[2]));
+  if (!(g.h > 0) || g.nx <= 0 || g.ny <= 0 || g.nz <= 0)
+    throw DataError(fmt::format("the session grid is empty or has no spacing (nx {}, ny {}, nz {}, h {} d)", g.nx,
+                                g.ny, g.nz, g.h));
+  const double ratio = dem.cell / g.h;
+  const long r = std::lround(ratio);
+  if (r < 1 || std::abs(ratio - r) > 1e-6)
+    throw DataError(fmt::format(
+        "grids differ: the model's h = {} d does not divide the reference cell {} d (ratio {:.4g}); "
+        "the comparison needs h = {} / n for an integer n (e.g. {}, {}, {})",
+        g.h, dem.cell, ratio, dem.cell, dem.cell, dem.cell / 2, dem.cell / 4));
+  const double model_w = g.nx * g.h, ref_w = dem.nx * dem.cell;
+  if (std::abs(model_w - ref_w) > 1e-6 * ref_w)
+    throw DataError(fmt::format("grids differ: the model is {} d wide ({} cells of {} d), the reference {} d ({} "
+                                "cells of {} d)",
+                                model_w, g.nx, g.h, ref_w, dem.nx, dem.cell));
+  const double model_h = g.nz * g.h, ref_h = dem.nz * dem.cell;
+  if (model_h < ref_h - 1e-6 * ref_h)
+    throw DataError(fmt::format("grids differ: the model grid is {} d high ({} cells of {} d), below the "
+                                "reference's {} d ({} cells of {} d)",
+                                model_h, g.nz, g.h, ref_h, dem.nz, dem.cell));
+  GridMapping m;
+  m.ratio = static_cast<int>(r);
+  m.ref_nx = dem.nx;
+  m.ref_nz = dem.nz;
+  m.model_nx = g.nx;
+  m.model_ny = g.ny;
+  m.model_nz = g.nz;
+  return m;
+}
+
+WindowAverage::WindowAverage(const GridMapping& mapping) : m_(mapping) {
+  const size_t n = static_cast<size_t>(m_.ref_nx) * m_.ref_nz;
+  for (auto* v : {&phi_, &phi_vx_, &phi_vz_, &sxx_, &szz_, &sxz_}) v->assign(n, 0.0);
+  samples_per_cell_ = double(m_.ratio) * m_.ratio * m_.model_ny;
+}
+
+void WindowAverage::add(const SessionFrame& f) {
+  const int r = m_.ratio, nx = m_.model_nx, ny = m_.model_ny;
+  for (int k = 0; k < m_.ref_nz * r; ++k)
+    for (int j = 0; j < ny; ++j)
+      for (int i = 0; i < m_.ref_nx * r; ++i) {
+        const size_t c = (static_cast<size_t>(k) * ny + j) * nx + i;  // model cell
+        const size_t q = static_cast<size_t>(k / r) * m_.ref_nx + i / r;  // reference cell
+        const double phi = f.phi[c];
+        phi_[q] += phi;
+        phi_vx_[q] += phi * f.velocity[3 * c + 0];
+        phi_vz_[q] += phi * f.velocity[3 * c + 2];
+        sxx_[q] -= f.stress[6 * c + 0];  // compressive positive = -Cauchy
+        szz_[q] -= f.stress[6 * c + 2];
+        sxz_[q] -= f.stress[6 * c + 4];
+      }
+  ++frames_;
+}
+
+std::vector<DemCell> WindowAverage::mean() const {
+  std::vector<DemCell> out(phi_.size(), DemCell{kNaN, kNaN, kNaN, kNaN, kNaN, kNaN});
+  if (frames_ == 0) return out;
+  const double n = samples_per_cell_ * frames_;
+  for (size_t q = 0; q < out.size(); ++q) {
+    DemCell& c = out[q];
+    c.phi = phi_[q] / n;
+    c.vx = phi_[q] > 0 ? phi_vx_[q] / phi_[q] : 0.0;
+    c.vz = phi_[q] > 0 ? phi_vz_[q] / phi_[q] : 0.0;
+    c.sxx = sxx_[q] / n;
+    c.szz = szz_[q] / n;
+    c.sxz = sxz_[q] / n;
+  }
+  return out;
+}
+
+std::vector<DemCell> time_average(const std::vector<std::vector<DemCell>>& windows) {
+  if (windows.empty()) return {};
+  const size_t n = windows.front().size();
+  std::vector<DemCell> out(n, DemCell{kNaN, kNaN, kNaN, kNaN, kNaN, kNaN});
+  for (size_t q = 0; q < n; ++q) {
+    auto mean_of = [&](double DemCell::*field) {
+      double s = 0;
+      int k = 0;
+      for (const auto& w : windows)
+        if (finite(w[q].*field)) s += w[q].*field, ++k;
+      return k ? s / k : kNaN;
+    };
+    auto weighted = [&](double DemCell::*field) {
+      double s = 0, wsum = 0;
+      int k = 0;
+      for (const auto& w : windows)
+        if (finite(w[q].*field) && finite(w[q].phi)) s += w[q].phi * (w[q].*field), wsum += w[q].phi, ++k;
+      if (!k) return kNaN;
+      return wsum > 0 ? s / wsum : 0.0;
+    };
+    out[q].phi = mean_of(&DemCell::phi);
+    out[q].sxx = mean_of(&DemCell::sxx);
+    out[q].szz = mean_of(&DemCell::szz);
+    out[q].sxz = mean_of(&DemCell::sxz);
+    out[q].vx = weighted(&DemCell::vx);
+    out[q].vz = weighted(&DemCell::vz);
+  }
+  return out;
+}
+
+FieldMetrics compare_fields(const std::vector<DemCell>& model, const std::vector<DemCell>& dem, int nx, int nz) {
+  L2 vmat, vflow, s, sxx, szz, sxz;
+  double phi_sum = 0;
+  int phi_cells = 0;
+  for (int iz = 0; iz < nz; ++iz)
+    for (int ix = 0; ix < nx; ++ix) {
+      const size_t q = static_cast<size_t>(iz) * nx + ix;
+      const DemCell& m = model[q];
+      const DemCell& d = dem[q];
+      if (!finite(d.phi)) continue;
+      if (d.phi > kMaterialPhi && finite(d.vx) && finite(d.vz) && finite(m.vx) && finite(m.vz)) {
+        vmat.add(m.vx, d.vx), vmat.add(m.vz, d.vz), ++vmat.cells;
+        if (std::hypot(d.vx, d.vz) > kFlowingSpeed) vflow.add(m.vx, d.vx), vflow.add(m.vz, d.vz), ++vflow.cells;
+      }
+      const bool interior = ix >= 1 && ix <= nx - 2 && iz >= 1 && d.phi > kInteriorPhi;
+      if (!interior) continue;
+      if (finite(m.phi)) phi_sum += std::abs(m.phi - d.phi), ++phi_cells;
+      if (finite(d.sxx) && finite(d.szz) && finite(d.sxz) && finite(m.sxx) && finite(m.szz) && finite(m.sxz)) {
+        s.add(m.sxx, d.sxx), s.add(m.szz, d.szz), s.add(m.sxz, d.sxz), ++s.cells;
+        sxx.add(m.sxx, d.sxx), ++sxx.cells;
+        szz.add(m.szz, d.szz), ++szz.cells;
+        sxz.add(m.sxz, d.sxz), ++sxz.cells;
+      }
+    }
+  FieldMetrics out;
+  out.velocity_material = vmat.metric();
+  out.velocity_flowing = vflow.metric();
+  out.phi.cells = phi_cells;
+  if (phi_cells) out.phi.value = phi_sum / phi_cells;
+  out.stress = s.metric();
+  out.stress_xx = sxx.metric();
+  out.stress_zz = szz.metric();
+  out.stress_xz = sxz.metric();
+  return out;
+}
+
+RateFit least_squares_slope(const std::vector<double>& t, const std::vector<double>& n, double t_from, double t_to) {
+  double st = 0, sn = 0, stt = 0, stn = 0;
+  int k = 0;
+  for (size_t i = 0; i < t.size() && i < n.size(); ++i)
+    if (t[i] >= t_from && t[i] <= t_to) st += t[i], sn += n[i], stt += t[i] * t[i], stn += t[i] * n[i], ++k;
+  RateFit fit;
+  fit.points = k;
+  if (k >= 2) {
+    const double denom = k * stt - st * st;
+    if (denom > 0) fit.slope = (k * stn - st * sn) / denom;
+  }
+  return fit;
+}
+
+}  // namespace granflow

@@ -1,0 +1,95 @@
+// `granflow compare` on real sessions: a 6 tau silo_w40 run against the shipped
+// 6 d DEM reference (windows 0-2, 2-4, 4-6 via --until 6; overall from 4) gives
+// finite metrics and a discharge rate within a factor 1.5 of the DEM's; a
+// session shorter than the compared windows, too few frames, and a grid that
+// does not map (h = 2) are errors (65) saying what differs.
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "integration/run_binaries.hh"
+#include "support/temp_dir.hh"
+
+namespace granflow {
+namespace {
+
+const std::string kW40 = GRANFLOW_SOURCE_DIR "/config/silo_w40.toml";
+const std::string kFields = GRANFLOW_SOURCE_DIR "/config/reference/dem/fields_W40_D6.txt";
+const std::string kDischarge = GRANFLOW_SOURCE_DIR "/config/reference/dem/discharge_W40_D6.txt";
+
+using test::granflow;
+using test::python;
+
+TEST(Compare, SiloW40AgainstDem) {
+  test::TempDir tmp;
+  const std::string h5 = tmp.file("w40.h5"), json = tmp.file("cmp.json");
+  auto r = granflow({"run", kW40, "--duration", "6", "--frame-every", "0.1", "--out", h5, "-q"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+
+  r = granflow({"compare", h5, "--dem", kFields, "--discharge", kDischarge, "--until", "6", "--from", "4", "--json",
+                json});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("discharge rate"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("avg 4-6"), std::string::npos) << r.out;
+
+  const auto check = python(R"(
+import json, math, sys
+j = json.load(open(sys.argv[1]))
+assert [w["t_start"] for w in j["windows"]] == [0, 2, 4], j["windows"]
+assert j["overall"]["window_starts"] == [4]
+for m in [w["metrics"] for w in j["windows"]] + [j["overall"]["metrics"]]:
+    for k in ("velocity_material", "velocity_flowing", "phi", "stress", "stress_xx", "stress_zz", "stress_xz"):
+        assert m[k]["cells"] > 100 and math.isfinite(m[k]["value"]) and m[k]["value"] >= 0, (k, m[k])
+for w in j["windows"]:
+    assert w["frames"] == 20, w
+d = j["discharge"]
+assert 60 < d["dem_rate"] < 90, d
+assert 1 / 1.5 < d["model_rate"] / d["dem_rate"] < 1.5, d
+assert abs(d["relative_error"] - (d["model_rate"] / d["dem_rate"] - 1)) < 1e-4, d
+)",
+                            {json});
+  EXPECT_EQ(check.exit_code, 0) << check.err;
+
+  // All 15 DEM windows (to 30 tau) without --until: the session is too short.
+  r = granflow({"compare", h5, "--dem", kFields});
+  EXPECT_EQ(r.exit_code, 65) << r.err;
+  EXPECT_NE(r.err.find("session ends at t = 6 tau but DEM window (6, 8]"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("--until"), std::string::npos) << r.err;
+
+  // The default --from 5 leaves no window among 0-2 .. 4-6 for the overall comparison.
+  r = granflow({"compare", h5, "--dem", kFields, "--until", "6"});
+  EXPECT_EQ(r.exit_code, 64) << r.err;
+  EXPECT_NE(r.err.find("--from 5"), std::string::npos) << r.err;
+}
+
+TEST(Compare, TooFewFramesNamesTheWindow) {
+  test::TempDir tmp;
+  const std::string h5 = tmp.file("c.h5");
+  auto r = granflow({"run", kW40, "--duration", "2", "--frame-every", "0.25", "--set", "discrete.enabled=false",
+                     "--out", h5, "-q"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  r = granflow({"compare", h5, "--dem", kFields, "--discharge", kDischarge, "--until", "2", "--from", "0"});
+  EXPECT_EQ(r.exit_code, 65) << r.err;
+  EXPECT_NE(r.err.find("window (0, 2] has 8 session frames, fewer than the 20 required"), std::string::npos) << r.err;
+}
+
+TEST(Compare, MismatchedGridSaysWhatDiffers) {
+  test::TempDir tmp;
+  const std::string h5 = tmp.file("h2.h5");
+  auto r = granflow({"run", kW40, "--duration", "0.5", "--set", "discrete.enabled=false", "--set", "grid.h=2.0",
+                     "--out", h5, "-q"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  r = granflow({"compare", h5, "--dem", kFields, "--until", "2"});
+  EXPECT_EQ(r.exit_code, 65) << r.err;
+  EXPECT_NE(r.err.find("h = 2 d does not divide the reference cell 2.5 d"), std::string::npos) << r.err;
+}
+
+TEST(Compare, HelpHasAnExample) {
+  const auto r = granflow({"compare", "--help"});
+  EXPECT_EQ(r.exit_code, 0);
+  EXPECT_NE(r.out.find("Example"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("--until"), std::string::npos) << r.out;
+}
+
+}  // namespace
+}  // namespace granflow
