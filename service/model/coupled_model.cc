@@ -98,7 +98,6 @@ void CoupledModel::discrete_step() {
   {
     ScopedPhase phase(timings_, phase_advect_);
     advect();
-    remove_discharged();
   }
   {
     ScopedPhase phase(timings_, phase_relax_);
@@ -110,6 +109,8 @@ void CoupledModel::discrete_step() {
   }
   {
     ScopedPhase phase(timings_, phase_deposit_);
+    // After the relaxation, which can push a particle over the slot below the base.
+    remove_discharged();
     deposit(discrete_.surface_nudge);
   }
   std::fill(displacement_.begin(), displacement_.end(), 0.0);

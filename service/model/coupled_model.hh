@@ -3,10 +3,10 @@
 // u dt at the nodes) accumulates, and at each discrete step the particles
 //   1. advect: each moves by the accumulated displacement interpolated to it,
 //      stopped at the walls, the closed base and the plate;
-//      those that fell through the open slot (centre below the base) are
-//      removed and counted (or recycled onto the free surface);
 //   2. relax: overlaps are pushed apart (OverlapRelaxation);
-//   3. deposit: their volume gives phi on the grid (deposition.hh), fed back to
+//   3. deposit: those that fell through the open slot (centre below the base)
+//      are removed and counted (or recycled onto the free surface); the
+//      volume of the rest gives phi on the grid (deposition.hh), fed back to
 //      the continuum's density and yield, and the level set is nudged toward
 //      the smoothed pile surface.
 // Particles at rest (small displacement, no yield) are neither advected nor

@@ -115,7 +115,7 @@ double advect_phi(const Grid& g, const std::vector<double>& node_velocity, const
         solid[c] = room;
       }
   for (size_t c = 0; c < g.cells(); ++c)
-    if (in.fill_after[c] > 1e-9) phi[c] = std::max(0.0, solid[c] / in.fill_after[c]);
+    if (in.fill_after[c] > 1e-9) phi[c] = std::clamp(solid[c] / in.fill_after[c], 0.0, in.phi_max);
   return discharged;
 }
 

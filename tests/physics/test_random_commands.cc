@@ -1,0 +1,76 @@
+// Stability under random boundary commands (a first part of issue 4's
+// stability suite): a small coupled silo with a plate section and a slot gets
+// a random sequence of orifice open/close and plate speed commands for 40 tau.
+// At every check: no non-finite field, phi in [0, 0.74], every particle inside
+// the container (or counted as discharged), the count conserved, and no
+// particle discharged while the orifice stays closed.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "model/coupled_model.hh"
+#include "model/packing_generator.hh"
+#include "scenes.hh"
+
+namespace granflow {
+namespace {
+
+TEST(RandomCommands, InvariantsHoldUnderACommandSequence) {
+  Scene s = test::column(30.0, 18.0, 2.5, 0.5);
+  s.container.depth = 4.0;
+  s.orifice = {10.0, 5.0, false};
+  s.push = {18.0, 30.0, 0.0, 6.0};
+  CoupledModel model(s, generate_packing(packing_request(s)));
+  const size_t initial = model.particles().size();
+  model.relax_to_equilibrium();
+  std::uint64_t state = 2024;
+  auto uniform = [&] {  // splitmix64 in [0, 1)
+    std::uint64_t z = (state += 0x9E3779B97F4A7C15ull);
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    return double((z ^ (z >> 31)) >> 11) * 0x1.0p-53;
+  };
+  bool open = false;
+  int closed_intervals = 1;  // closed since before t = 0
+  long commands = 0;
+  for (double t = 0.5; t <= 40.0; t += 0.5) {
+    if (uniform() < 0.3) {
+      const bool now_open = uniform() < 0.5;
+      if (now_open != open) closed_intervals = 0;
+      open = now_open;
+      model.set_orifice_open(open);
+      ++commands;
+    }
+    if (uniform() < 0.3) {
+      model.set_push_speed(0.5 * (uniform() - 0.3));  // -0.15 .. 0.35 d/tau
+      ++commands;
+    }
+    const long discharged_before = model.discharged();
+    ASSERT_NO_THROW(model.advance_to(t)) << "t = " << t;
+    const ContinuumSolver& c = model.continuum();
+    for (double v : c.node_velocity()) ASSERT_TRUE(std::isfinite(v)) << "t = " << t;
+    for (double v : c.stress()) ASSERT_TRUE(std::isfinite(v)) << "t = " << t;
+    for (double p : c.phi()) ASSERT_TRUE(p >= 0.0 && p <= 0.74) << "phi " << p << " at t = " << t;
+    const Particles& p = model.particles();
+    ASSERT_EQ(p.size() + size_t(model.discharged()), initial) << "t = " << t;
+    for (size_t n = 0; n < p.size(); ++n) {
+      ASSERT_TRUE(p.x[n] >= 0 && p.x[n] <= s.container.width && p.z[n] >= 0 && std::isfinite(p.y[n]))
+          << "particle " << p.id[n] << " at (" << p.x[n] << ", " << p.z[n] << "), t = " << t;
+      ASSERT_LE(p.z[n], s.container.height) << "t = " << t;
+    }
+    // Closed for a whole interval after a closed one: nothing can leave (a
+    // particle already below the base is removed at the first discrete step).
+    if (!open && closed_intervals >= 1) {
+      EXPECT_EQ(model.discharged(), discharged_before) << "t = " << t;
+    }
+    closed_intervals = open ? 0 : closed_intervals + 1;
+  }
+  std::printf("%ld commands over 40 tau: %ld discharged, plate at %.2f d, %ld discrete steps, max overlap %.3f d\n",
+              commands, model.discharged(), model.continuum().plate_height(), model.discrete_steps(),
+              model.max_overlap());
+  EXPECT_GT(commands, 10);
+  EXPECT_GT(model.discharged(), 0);
+}
+
+}  // namespace
+}  // namespace granflow
