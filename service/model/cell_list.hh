@@ -43,8 +43,24 @@ class CellList {
   /// touching spheres, once per pair. slot_* are positions in bin order (use
   /// index(slot) for the particle index); (dx, dy, dz) = x_j - x_i with dy the
   /// minimum image, d; distance = |(dx, dy, dz)|, d; overlap = r_i + r_j - distance > 0, d.
+  /// With bin_active (one flag per bin, see flag_bins), pairs whose two bins
+  /// are both unflagged are skipped.
   template <class F>
-  void for_each_overlap_sorted(F&& f) const;
+  void for_each_overlap_sorted(F&& f, const std::uint8_t* bin_active = nullptr) const;
+
+  /// Flags the bins that hold at least one slot with slot_flag set (one flag per
+  /// slot, in bin order), for for_each_overlap_sorted's bin_active: pairs of
+  /// two unflagged bins are then not visited at all.
+  void flag_bins(const std::vector<std::uint8_t>& slot_flag, std::vector<std::uint8_t>& bin_flag) const {
+    const size_t nbins = bin_start_.size() - 1;
+    bin_flag.assign(nbins, 0);
+    for (size_t b = 0; b < nbins; ++b)
+      for (uint32_t s = bin_start_[b]; s < bin_start_[b + 1]; ++s)
+        if (slot_flag[s]) {
+          bin_flag[b] = 1;
+          break;
+        }
+  }
 
   /// As for_each_overlap_sorted, but f(i, j, dx, dy, dz, distance, overlap) gets
   /// particle indices (into the Particles given to build()).
@@ -84,7 +100,7 @@ class CellList {
 };
 
 template <class F>
-void CellList::for_each_overlap_sorted(F&& f) const {
+void CellList::for_each_overlap_sorted(F&& f, const std::uint8_t* bin_active) const {
   const double half_depth = 0.5 * depth_;
   // Half stencil: the bin itself (pairs a < b) and the 13 neighbours that come
   // after it in (z, y, x) order, so each pair of bins is visited once. With a
@@ -125,7 +141,9 @@ void CellList::for_each_overlap_sorted(F&& f) const {
         const size_t home = bin_of(ix, iy, iz);
         const uint32_t a0 = bin_start_[home], a1 = bin_start_[home + 1];
         if (a0 == a1) continue;
-        for (uint32_t a = a0; a < a1; ++a) test_range(a, a + 1, a1);
+        const bool home_active = !bin_active || bin_active[home];
+        if (home_active)
+          for (uint32_t a = a0; a < a1; ++a) test_range(a, a + 1, a1);
         for (int s = 0; s < n_stencil; ++s) {
           const int jx = ix + stencil[s].dx, jz = iz + stencil[s].dz;
           if (jx < 0 || jx >= nbx_ || jz >= nbz_) continue;
@@ -133,7 +151,7 @@ void CellList::for_each_overlap_sorted(F&& f) const {
           jy = jy < 0 ? jy + nby_ : (jy >= nby_ ? jy - nby_ : jy);
           const size_t other = bin_of(jx, jy, jz);
           const uint32_t b0 = bin_start_[other], b1 = bin_start_[other + 1];
-          if (b0 == b1) continue;
+          if (b0 == b1 || (!home_active && !bin_active[other])) continue;
           for (uint32_t a = a0; a < a1; ++a) test_range(a, b0, b1);
         }
       }

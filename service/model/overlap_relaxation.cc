@@ -80,6 +80,8 @@ OverlapMeasure OverlapRelaxation::pass(const Particles& p, double a, std::span<c
     m.max_overlap = std::max(m.max_overlap, z);
   };
 
+  // With a mask, bins holding no active particle are not paired with each other.
+  if (!active.empty()) cells_.flag_bins(slot_active_, bin_active_);
   cells_.for_each_overlap_sorted([&](uint32_t i, uint32_t j, double dx, double dy, double dz, double dist, double z) {
     const bool ai = act[i], aj = act[j];
     if (!ai && !aj) return;
@@ -95,7 +97,7 @@ OverlapMeasure OverlapRelaxation::pass(const Particles& p, double a, std::span<c
     const double share = (ai && aj) ? 0.5 * a * z : a * z;
     if (ai) ux[i] -= share * nx, uy[i] -= share * ny, uz[i] -= share * nz;
     if (aj) ux[j] += share * nx, uy[j] += share * ny, uz[j] += share * nz;
-  });
+  }, active.empty() ? nullptr : bin_active_.data());
 
   const std::vector<double>& sx = cells_.sorted_x();
   const std::vector<double>& sz = cells_.sorted_z();

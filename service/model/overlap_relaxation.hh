@@ -106,6 +106,7 @@ class OverlapRelaxation {
   CellList cells_;
   std::vector<double> disp_x_, disp_y_, disp_z_;  ///< displacement of the sweep per slot, d
   std::vector<std::uint8_t> slot_active_;         ///< active flag per slot
+  std::vector<std::uint8_t> bin_active_;          ///< per cell-list bin: holds an active particle
 };
 
 }  // namespace granflow

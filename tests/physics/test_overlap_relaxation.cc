@@ -314,3 +314,62 @@ TEST(OverlapRelaxation, WallsBaseOrificeAndPlatePushAlone) {
 
 }  // namespace
 }  // namespace granflow
+
+namespace granflow {
+namespace {
+
+TEST(OverlapRelaxationMask, MaskedSweepsMatchABruteForceJacobi) {
+  // Only particles in the left quarter are active, so the bins of the rest are
+  // not paired with each other: the result must still be exactly the
+  // documented rule, computed here pair by pair over all N^2 pairs.
+  const double W = 20.0, depth = 5.0;
+  const Particles start = random_set(600, W, depth, 8.0, 7);
+  std::vector<std::uint8_t> active(start.size());
+  for (size_t n = 0; n < start.size(); ++n) active[n] = start.x[n] < 5.0;
+  RelaxationParams params;
+  params.sweeps = 3;
+  OverlapRelaxation masked(box(W, depth));
+  Particles got = start;
+  masked.relax(got, params, active);
+
+  Particles want = start;
+  const size_t N = want.size();
+  for (int sweep = 0; sweep < params.sweeps; ++sweep) {
+    std::vector<double> ux(N, 0), uy(N, 0), uz(N, 0);
+    for (size_t i = 0; i < N; ++i)
+      for (size_t j = i + 1; j < N; ++j) {
+        if (!active[i] && !active[j]) continue;
+        const double dx = want.x[j] - want.x[i], dz = want.z[j] - want.z[i];
+        double dy = want.y[j] - want.y[i];
+        dy -= depth * std::round(dy / depth);
+        const double dist = std::sqrt(dx * dx + dy * dy + dz * dz);
+        const double z = 0.5 * (want.diameter[i] + want.diameter[j]) - dist;
+        if (z <= 0) continue;
+        const double share = (active[i] && active[j] ? 0.5 : 1.0) * params.a * z;
+        if (active[i]) ux[i] -= share * dx / dist, uy[i] -= share * dy / dist, uz[i] -= share * dz / dist;
+        if (active[j]) ux[j] += share * dx / dist, uy[j] += share * dy / dist, uz[j] += share * dz / dist;
+      }
+    for (size_t i = 0; i < N; ++i) {
+      if (!active[i]) continue;
+      const double r = 0.5 * want.diameter[i];
+      if (want.x[i] < r) ux[i] += params.a * (r - want.x[i]);
+      if (want.x[i] > W - r) ux[i] -= params.a * (want.x[i] - (W - r));
+      if (want.z[i] < r) uz[i] += params.a * (r - want.z[i]);
+      want.x[i] += ux[i], want.z[i] += uz[i];
+      want.y[i] = want.y[i] + uy[i] - depth * std::floor((want.y[i] + uy[i]) / depth);
+    }
+  }
+  double worst = 0;
+  for (size_t n = 0; n < N; ++n) {
+    if (!active[n]) {
+      ASSERT_EQ(got.x[n], start.x[n]);
+      ASSERT_EQ(got.z[n], start.z[n]);
+    }
+    worst = std::max({worst, std::abs(got.x[n] - want.x[n]), std::abs(got.z[n] - want.z[n])});
+  }
+  std::printf("masked sweeps vs brute force: largest difference %.2e d\n", worst);
+  EXPECT_LT(worst, 1e-9);
+}
+
+}  // namespace
+}  // namespace granflow
