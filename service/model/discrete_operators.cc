@@ -12,11 +12,6 @@ std::array<size_t, 8> cell_corners(const Grid& g, int i, int j, int k) {
           k1 + j0 + i0, k1 + j0 + i1, k1 + j1 + i0, k1 + j1 + i1};
 }
 
-Eigen::Vector3d corner_weight(const Grid& g, int corner) {
-  const int a = corner & 1, b = (corner >> 1) & 1, c = (corner >> 2) & 1;
-  return {(2 * a - 1) / (4.0 * g.h), (2 * b - 1) / (4.0 * g.hy), (2 * c - 1) / (4.0 * g.h)};
-}
-
 CornerVelocities gather_corners(const Grid& g, const std::vector<double>& velocity, int i, int j, int k) {
   const auto n = cell_corners(g, i, j, k);
   CornerVelocities u;

@@ -21,9 +21,6 @@ namespace granflow {
 /// The 8 corner node indices of cell (i, j, k), in the order a + 2b + 4c.
 std::array<size_t, 8> cell_corners(const Grid& g, int i, int j, int k);
 
-/// Gradient weight of corner number `corner` (a + 2b + 4c), 1/d.
-Eigen::Vector3d corner_weight(const Grid& g, int corner);
-
 /// The velocities of the 8 corners of one cell, in corner order (a + 2b + 4c).
 using CornerVelocities = std::array<Eigen::Vector3d, 8>;
 
