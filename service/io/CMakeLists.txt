@@ -5,6 +5,7 @@ add_library(granflow_io STATIC
   scene_file.cc
   scene_toml.cc
   quoted_string.cc
+  text_lines.cc
   hdf5_errors.cc
   packing_file.cc
   packing_cache.cc

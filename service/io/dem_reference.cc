@@ -1,7 +1,5 @@
 #include "io/dem_reference.hh"
 
-#include <charconv>
-#include <cctype>
 #include <cmath>
 #include <fstream>
 #include <limits>
@@ -10,6 +8,7 @@
 
 #include <fmt/format.h>
 
+#include "io/text_lines.hh"
 #include "model/errors.hh"
 
 namespace granflow {
@@ -17,68 +16,6 @@ namespace granflow {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
-/// Whitespace-separated words of a line, up to a '#'.
-std::vector<std::string_view> words(std::string_view line) {
-  if (const size_t hash = line.find('#'); hash != std::string_view::npos) line = line.substr(0, hash);
-  std::vector<std::string_view> out;
-  size_t i = 0;
-  while (i < line.size()) {
-    while (i < line.size() && std::isspace(static_cast<unsigned char>(line[i]))) ++i;
-    size_t j = i;
-    while (j < line.size() && !std::isspace(static_cast<unsigned char>(line[j]))) ++j;
-    if (j > i) out.push_back(line.substr(i, j - i));
-    i = j;
-  }
-  return out;
-}
-
-/// A line-numbering reader whose failures say "source:line: message".
-class Lines {
- public:
-  Lines(std::istream& in, std::string source) : in_(in), source_(std::move(source)) {}
-
-  /// Next line with words (comments and blank lines skipped); false at the end.
-  bool next(std::vector<std::string_view>& out) {
-    while (std::getline(in_, text_)) {
-      ++line_;
-      out = words(text_);
-      if (!out.empty()) return true;
-    }
-    return false;
-  }
-  long line() const { return line_; }
-  [[noreturn]] void fail(const std::string& message) const {
-    throw DataError(fmt::format("{}:{}: {}", source_, line_, message));
-  }
-
-  /// A number; `nan` only when allow_nan.
-  double number(std::string_view w, std::string_view what, bool allow_nan = false) const {
-    if (allow_nan && (w == "nan" || w == "NaN" || w == "-nan")) return kNaN;
-    const char* begin = w.data();
-    const char* end = w.data() + w.size();
-    if (begin != end && *begin == '+') ++begin;
-    double v = 0;
-    const auto [ptr, ec] = std::from_chars(begin, end, v);
-    if (ec != std::errc() || ptr != end || !std::isfinite(v))
-      fail(fmt::format("{}: '{}' is not a {}number", what, w, allow_nan ? "" : "finite "));
-    return v;
-  }
-  /// A non-negative integer.
-  int index(std::string_view w, std::string_view what) const {
-    int v = 0;
-    const auto [ptr, ec] = std::from_chars(w.data(), w.data() + w.size(), v);
-    if (ec != std::errc() || ptr != w.data() + w.size() || v < 0)
-      fail(fmt::format("{}: '{}' is not a non-negative integer", what, w));
-    return v;
-  }
-
- private:
-  std::istream& in_;
-  std::string source_;
-  std::string text_;
-  long line_ = 0;
-};
 
 std::ifstream open(const std::string& path) {
   std::ifstream in(path);
@@ -92,7 +29,7 @@ constexpr double kTol = 1e-3;
 }  // namespace
 
 DemFields parse_dem_fields(std::istream& in, const std::string& source) {
-  Lines lines(in, source);
+  TextLines lines(in, source);
   struct Row {
     long line;
     int ix, iz;
@@ -105,7 +42,7 @@ DemFields parse_dem_fields(std::istream& in, const std::string& source) {
   int nx = 0, nz = 0;
   double last_t = -std::numeric_limits<double>::infinity();
   std::vector<std::string_view> w;
-  while (lines.next(w)) {
+  while (lines.next_words(w)) {
     if (w.size() != 11)
       lines.fail(fmt::format("expected 11 columns (t_window_start ix iz x_center z_center phi vx vz sxx szz sxz), "
                              "found {}",
@@ -178,10 +115,10 @@ DemFields read_dem_fields(const std::string& path) {
 }
 
 DemDischarge parse_dem_discharge(std::istream& in, const std::string& source) {
-  Lines lines(in, source);
+  TextLines lines(in, source);
   DemDischarge d;
   std::vector<std::string_view> w;
-  while (lines.next(w)) {
+  while (lines.next_words(w)) {
     if (w.size() != 4) lines.fail(fmt::format("expected 4 columns (t N_out N_in_box rate), found {}", w.size()));
     const double t = lines.number(w[0], "t");
     const double n = lines.number(w[1], "N_out");

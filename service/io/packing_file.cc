@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cerrno>
-#include <charconv>
 #include <cmath>
 #include <cstring>
 #include <fstream>
@@ -13,72 +12,15 @@
 
 #include <fmt/format.h>
 
+#include "io/text_lines.hh"
 #include "model/errors.hh"
 
 namespace granflow {
 
 namespace {
 
-/// Whitespace-separated words of a line.
-std::vector<std::string_view> split(std::string_view line) {
-  std::vector<std::string_view> out;
-  size_t i = 0;
-  while (i < line.size()) {
-    while (i < line.size() && std::isspace(static_cast<unsigned char>(line[i]))) ++i;
-    size_t j = i;
-    while (j < line.size() && !std::isspace(static_cast<unsigned char>(line[j]))) ++j;
-    if (j > i) out.push_back(line.substr(i, j - i));
-    i = j;
-  }
-  return out;
-}
-
-/// Reads lines, counting them (1-based), for messages "file:line: ...".
-class LineReader {
- public:
-  LineReader(std::istream& in, std::string source) : in_(in), source_(std::move(source)) {}
-
-  bool next(std::string& line) {
-    if (!std::getline(in_, line)) return false;
-    ++line_;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    return true;
-  }
-  long line() const { return line_; }
-  const std::string& source() const { return source_; }
-
-  [[noreturn]] void fail(const std::string& message) const { fail_at(line_, message); }
-  [[noreturn]] void fail_at(long line, const std::string& message) const {
-    throw DataError(fmt::format("{}:{}: {}", source_, line, message));
-  }
-
-  double number(std::string_view word, std::string_view what) const {
-    double v = 0;
-    const char* end = word.data() + word.size();
-    const char* begin = word.data();
-    if (begin != end && *begin == '+') ++begin;
-    const auto [ptr, ec] = std::from_chars(begin, end, v);
-    if (ec != std::errc() || ptr != end || !std::isfinite(v))
-      fail(fmt::format("{}: '{}' is not a finite number", what, word));
-    return v;
-  }
-
-  long long integer(std::string_view word, std::string_view what) const {
-    long long v = 0;
-    const auto [ptr, ec] = std::from_chars(word.data(), word.data() + word.size(), v);
-    if (ec != std::errc() || ptr != word.data() + word.size())
-      fail(fmt::format("{}: '{}' is not an integer", what, word));
-    return v;
-  }
-
- private:
-  std::istream& in_;
-  std::string source_;
-  long line_ = 0;
-};
-
 /// Checks a particle against the container and adds it (y wrapped into [0, depth)).
-void add_checked(const LineReader& r, const PackingContainer& c, Particles& p, double x, double y, double z, double d,
+void add_checked(const TextLines& r, const PackingContainer& c, Particles& p, double x, double y, double z, double d,
                  long long id) {
   if (!(d > 0)) r.fail(fmt::format("diameter {} must be > 0", d));
   if (x < 0 || x > c.width || z < 0 || z > c.height)
@@ -97,18 +39,18 @@ void add_checked(const LineReader& r, const PackingContainer& c, Particles& p, d
 }
 
 bool blank_or_comment(std::string_view line) {
-  const auto words = split(line);
+  const auto words = split_words(line);
   return words.empty() || words[0][0] == '#';
 }
 
-Particles parse_plain(LineReader& r, const PackingContainer& c, std::string first) {
+Particles parse_plain(TextLines& r, const PackingContainer& c, std::string first) {
   Particles p;
   std::string line = std::move(first);
   bool have = true;
   while (have) {
     std::string_view text(line);
     if (const size_t hash = text.find('#'); hash != std::string_view::npos) text = text.substr(0, hash);
-    const auto w = split(text);
+    const auto w = split_words(text);
     if (!w.empty()) {
       if (w.size() != 4) r.fail(fmt::format("expected 4 columns 'x y z diameter', got {}", w.size()));
       add_checked(r, c, p, r.number(w[0], "x"), r.number(w[1], "y"), r.number(w[2], "z"), r.number(w[3], "diameter"),
@@ -120,21 +62,21 @@ Particles parse_plain(LineReader& r, const PackingContainer& c, std::string firs
 }
 
 /// The line after an ITEM: header, or a message naming what is missing.
-std::vector<std::string_view> item_line(LineReader& r, std::string& line, std::string_view item) {
+std::vector<std::string_view> item_line(TextLines& r, std::string& line, std::string_view item) {
   if (!r.next(line)) r.fail(fmt::format("file ends inside ITEM: {}", item));
-  return split(line);
+  return split_words(line);
 }
 
-Particles parse_lammps(LineReader& r, const PackingContainer& c, std::string first) {
+Particles parse_lammps(TextLines& r, const PackingContainer& c, std::string first) {
   std::string line = std::move(first);
   std::optional<long long> count;
   double lo[3] = {0, 0, 0}, hi[3] = {0, 0, 0};
   bool have_box = false;
   for (;;) {
-    const auto w = split(line);
+    const auto w = split_words(line);
     if (w.size() < 2 || w[0] != "ITEM:") r.fail(fmt::format("expected an 'ITEM:' header, got '{}'", line));
     const std::string item(line.substr(line.find("ITEM:") + 5));
-    const auto words = split(item);
+    const auto words = split_words(item);
     if (words.size() >= 1 && words[0] == "TIMESTEP") {
       const auto v = item_line(r, line, "TIMESTEP");
       if (v.size() != 1) r.fail("expected one timestep number");
@@ -179,7 +121,7 @@ Particles parse_lammps(LineReader& r, const PackingContainer& c, std::string fir
       for (long long a = 0; a < *count; ++a) {
         if (!r.next(line))
           r.fail(fmt::format("file ends after {} of {} atoms (ITEM: NUMBER OF ATOMS)", a, *count));
-        const auto v = split(line);
+        const auto v = split_words(line);
         if (v.size() != ncol) r.fail(fmt::format("expected {} columns as in ITEM: ATOMS, got {}", ncol, v.size()));
         double q[3];
         for (int k = 0; k < 3; ++k) {
@@ -197,7 +139,7 @@ Particles parse_lammps(LineReader& r, const PackingContainer& c, std::string fir
       }
       // Anything after the atoms must be a next snapshot (not read) or blank.
       while (r.next(line)) {
-        const auto v = split(line);
+        const auto v = split_words(line);
         if (v.empty()) continue;
         if (v[0] == "ITEM:") break;
         r.fail(fmt::format("more atoms than ITEM: NUMBER OF ATOMS = {}", *count));
@@ -208,18 +150,18 @@ Particles parse_lammps(LineReader& r, const PackingContainer& c, std::string fir
     }
     do {
       if (!r.next(line)) r.fail("file ends before ITEM: ATOMS");
-    } while (split(line).empty());
+    } while (split_words(line).empty());
   }
 }
 
 }  // namespace
 
 Particles parse_packing(std::istream& in, const std::string& source, const PackingContainer& container) {
-  LineReader r(in, source);
+  TextLines r(in, source);
   std::string line;
   while (r.next(line))
     if (!blank_or_comment(line)) {
-      if (split(line)[0] == "ITEM:") return parse_lammps(r, container, line);
+      if (split_words(line)[0] == "ITEM:") return parse_lammps(r, container, line);
       return parse_plain(r, container, line);
     }
   if (in.bad()) throw DataError(fmt::format("{}: read error", source));
