@@ -334,7 +334,10 @@ void ContinuumSolver::update_stress(bool frozen) {
   const double dt = state_.dt;
   auto active = [this](size_t c) { return carries_stress(c); };
   const double damping_time = scene_.numerics.elastic_damping * g.h / wave_speed_;
-  if (!frozen) advect_upwind(g, cell_velocities(g, state_.velocity), dt, 6, state_.stress, active);
+  if (!frozen) {
+    cell_velocity_ = cell_velocities(g, state_.velocity);
+    advect_upwind(g, cell_velocity_, dt, 6, state_.stress, active);
+  }
   for (int k = 0; k < g.nz; ++k)
     for (int j = 0; j < g.ny; ++j)
       for (int i = 0; i < g.nx; ++i) {
@@ -365,7 +368,7 @@ void ContinuumSolver::transport() {
   const std::vector<double> level_set_before = state_.level_set, fill_before = state_.fill,
                             plate_before = solid_fraction_;
   // The surface and the plate move first; phi then follows the solid volume.
-  advect_upwind(g, cell_velocities(g, state_.velocity), dt, 1, state_.level_set, [](size_t) { return true; });
+  advect_upwind(g, cell_velocity_, dt, 1, state_.level_set, [](size_t) { return true; });
   if ((state_.step + 1) % scene_.numerics.reinit_every == 0) reinitialize_level_set(g, state_.level_set);
   update_solid_fraction();
   recompute_fill();

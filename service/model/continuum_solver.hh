@@ -112,7 +112,9 @@ class ContinuumSolver {
   /// upwind convection (unless `frozen`), radial return.
   void update_stress(bool frozen);
   /// phi (continuity) and level set advected, level set reinitialised every
-  /// numerics.reinit_every steps, fill recomputed.
+  /// numerics.reinit_every steps, fill recomputed. Uses the cell-centre
+  /// velocities of the last update_stress(false) (the velocity does not change
+  /// between the two phases).
   void transport();
   /// Non-finite values or runaway velocity: throws NumericalError.
   void check_solution() const;
@@ -148,6 +150,7 @@ class ContinuumSolver {
   PhaseTimings timings_;
   std::vector<double> solid_fraction_;  ///< per cell, inside the plate
   std::vector<double> hourglass_scratch_;
+  std::vector<double> cell_velocity_;  ///< cell-centre velocity of this step, 3 per cell (update_stress)
   double wave_speed_ = 0;  ///< c_p of the last update_time_step()
   double mass_floor_ = 0;  ///< node mass below which a node is empty, m
   int phase_commands_, phase_velocity_, phase_constraints_, phase_stress_, phase_transport_, phase_checks_;
