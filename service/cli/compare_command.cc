@@ -186,8 +186,11 @@ int compare_command(const CompareOptions& o) {
     std::string j = "{\n";
     j += fmt::format("  \"session\": {},\n  \"dem\": {},\n  \"discharge_file\": {},\n", quoted_string(o.session),
                      quoted_string(o.dem), o.discharge.empty() ? "null" : quoted_string(o.discharge));
-    j += fmt::format("  \"grid\": {{\"model_h\": {}, \"reference_cell\": {}, \"ratio\": {}, \"ny\": {}}},\n",
-                     json_number(session.grid().h), json_number(dem.cell), mapping.ratio, mapping.model_ny);
+    j += fmt::format(
+        "  \"grid\": {{\"model_h\": {}, \"reference_cell\": {}, \"model_cells_per_reference_cell\": {}, "
+        "\"reference_cells_per_model_cell\": {}, \"ny\": {}}},\n",
+        json_number(session.grid().h), json_number(dem.cell), mapping.model_per_ref, mapping.ref_per_model,
+        mapping.model_ny);
     if (rate)
       j += fmt::format(
           "  \"discharge\": {{\"t_from\": {}, \"t_to\": {}, \"model_rate\": {}, \"dem_rate\": {}, "

@@ -40,13 +40,16 @@ GridMapping map_geometry(const SessionGrid& g, const DemFields& dem) {
   if (!(g.h > 0) || g.nx <= 0 || g.ny <= 0 || g.nz <= 0)
     throw DataError(fmt::format("the session grid is empty or has no spacing (nx {}, ny {}, nz {}, h {} d)", g.nx,
                                 g.ny, g.nz, g.h));
-  const double ratio = dem.cell / g.h;
-  const long r = std::lround(ratio);
-  if (r < 1 || std::abs(ratio - r) > 1e-6)
+  // A finer grid (h = c / n) or a coarser one (h = n c), n an integer.
+  const double fine = dem.cell / g.h, coarse = g.h / dem.cell;
+  const long n_fine = std::lround(fine), n_coarse = std::lround(coarse);
+  const bool is_fine = n_fine >= 1 && std::abs(fine - n_fine) <= 1e-6 * fine;
+  const bool is_coarse = n_coarse >= 2 && std::abs(coarse - n_coarse) <= 1e-6 * coarse;
+  if (!is_fine && !is_coarse)
     throw DataError(fmt::format(
-        "grids differ: the model's h = {} d does not divide the reference cell {} d (ratio {:.4g}); "
-        "the comparison needs h = {} / n for an integer n (e.g. {}, {}, {})",
-        g.h, dem.cell, ratio, dem.cell, dem.cell, dem.cell / 2, dem.cell / 4));
+        "grids differ: the model's h = {} d does not divide the reference cell {} d and is not a multiple of it "
+        "(ratio {:.4g}); the comparison needs h = {} / n or {} n for an integer n (e.g. {}, {}, {})",
+        g.h, dem.cell, fine, dem.cell, dem.cell, dem.cell / 2, dem.cell, 2 * dem.cell));
   const double model_w = g.nx * g.h, ref_w = dem.nx * dem.cell;
   if (std::abs(model_w - ref_w) > 1e-6 * ref_w)
     throw DataError(fmt::format("grids differ: the model is {} d wide ({} cells of {} d), the reference {} d ({} "
@@ -58,7 +61,8 @@ GridMapping map_geometry(const SessionGrid& g, const DemFields& dem) {
                                 "reference's {} d ({} cells of {} d)",
                                 model_h, g.nz, g.h, ref_h, dem.nz, dem.cell));
   GridMapping m;
-  m.ratio = static_cast<int>(r);
+  m.model_per_ref = is_fine ? static_cast<int>(n_fine) : 1;
+  m.ref_per_model = is_fine ? 1 : static_cast<int>(n_coarse);
   m.ref_nx = dem.nx;
   m.ref_nz = dem.nz;
   m.model_nx = g.nx;
@@ -70,24 +74,30 @@ GridMapping map_geometry(const SessionGrid& g, const DemFields& dem) {
 WindowAverage::WindowAverage(const GridMapping& mapping) : m_(mapping) {
   const size_t n = static_cast<size_t>(m_.ref_nx) * m_.ref_nz;
   for (auto* v : {&phi_, &phi_vx_, &phi_vz_, &sxx_, &szz_, &sxz_}) v->assign(n, 0.0);
-  samples_per_cell_ = double(m_.ratio) * m_.ratio * m_.model_ny;
+  samples_per_cell_ = double(m_.model_per_ref) * m_.model_per_ref * m_.model_ny;
 }
 
 void WindowAverage::add(const SessionFrame& f) {
-  const int r = m_.ratio, nx = m_.model_nx, ny = m_.model_ny;
-  for (int k = 0; k < m_.ref_nz * r; ++k)
-    for (int j = 0; j < ny; ++j)
-      for (int i = 0; i < m_.ref_nx * r; ++i) {
-        const size_t c = (static_cast<size_t>(k) * ny + j) * nx + i;  // model cell
-        const size_t q = static_cast<size_t>(k / r) * m_.ref_nx + i / r;  // reference cell
-        const double phi = f.phi[c];
-        phi_[q] += phi;
-        phi_vx_[q] += phi * f.velocity[3 * c + 0];
-        phi_vz_[q] += phi * f.velocity[3 * c + 2];
-        sxx_[q] -= f.stress[6 * c + 0];  // compressive positive = -Cauchy
-        szz_[q] -= f.stress[6 * c + 2];
-        sxz_[q] -= f.stress[6 * c + 4];
-      }
+  const int r = m_.model_per_ref, s = m_.ref_per_model, nx = m_.model_nx, ny = m_.model_ny;
+  // Reference cell (qx, qz) samples model columns i0 .. i0 + r - 1 and rows k0 .. k0 + r - 1:
+  // the r x r cells inside it (s = 1), or the one cell containing it (r = 1).
+  for (int qz = 0; qz < m_.ref_nz; ++qz)
+    for (int qx = 0; qx < m_.ref_nx; ++qx) {
+      const size_t q = static_cast<size_t>(qz) * m_.ref_nx + qx;  // reference cell
+      const int i0 = qx * r / s, k0 = qz * r / s;
+      for (int k = k0; k < k0 + r; ++k)
+        for (int j = 0; j < ny; ++j)
+          for (int i = i0; i < i0 + r; ++i) {
+            const size_t c = (static_cast<size_t>(k) * ny + j) * nx + i;  // model cell
+            const double phi = f.phi[c];
+            phi_[q] += phi;
+            phi_vx_[q] += phi * f.velocity[3 * c + 0];
+            phi_vz_[q] += phi * f.velocity[3 * c + 2];
+            sxx_[q] -= f.stress[6 * c + 0];  // compressive positive = -Cauchy
+            szz_[q] -= f.stress[6 * c + 2];
+            sxz_[q] -= f.stress[6 * c + 4];
+          }
+    }
   ++frames_;
 }
 

@@ -1,8 +1,10 @@
 // The comparison of a session's fields with a DEM reference (docs/compare.md
 // has the definitions, for anyone to recompute them):
-//  - map_geometry(): how the model's grid maps onto the reference cells (each
-//    reference cell c x c holds r x r model cells, r = c / h an integer, and
-//    all ny layers in y), or a DataError saying what differs;
+//  - map_geometry(): how the model's grid maps onto the reference cells (a
+//    finer grid, h = c / n: each reference cell c x c holds n x n model cells;
+//    a coarser one, h = n c: each model cell holds n x n reference cells, which
+//    all take the value of that model cell; all ny layers in y), or a
+//    DataError saying what differs;
 //  - WindowAverage: the model's fields of one time window on the reference
 //    cells: phi and the stresses plain means over the model cells and the
 //    frames, the velocity phi-weighted (like the DEM's mass-weighted mean); the
@@ -27,19 +29,24 @@ constexpr double kFlowingSpeed = 0.05; ///< flowing cell: also DEM speed above t
 constexpr double kInteriorPhi = 0.5;   ///< interior cell for phi and stress: DEM phi above this
 
 /// How the model grid maps onto the reference cells.
+/// One of model_per_ref and ref_per_model is 1.
 struct GridMapping {
-  int ratio = 1;       ///< model cells per reference cell along x and along z (c / h)
+  int model_per_ref = 1;  ///< finer grid: model cells per reference cell along x and along z (c / h)
+  int ref_per_model = 1;  ///< coarser grid: reference cells per model cell along x and along z (h / c)
   int ref_nx = 0;      ///< reference cells in x
   int ref_nz = 0;      ///< reference cells in z
   int model_nx = 0, model_ny = 0, model_nz = 0;  ///< the model grid
 };
 
-/// Checks that `grid` maps onto the cells of `dem`: origin 0, c / h an integer
-/// (within 1e-6), the model's x extent equal to the reference's (the same walls)
-/// and its z extent at least the reference's. Throws DataError saying what differs.
+/// Checks that `grid` maps onto the cells of `dem`: origin 0, c / h or h / c an
+/// integer (within 1e-6), the model's x extent equal to the reference's (the same
+/// walls) and its z extent at least the reference's. Throws DataError saying what
+/// differs.
 GridMapping map_geometry(const SessionGrid& grid, const DemFields& dem);
 
-/// Accumulates the model frames of one window on the reference cells.
+/// Accumulates the model frames of one window on the reference cells. A
+/// reference cell's samples are the model cells inside it (finer grid) or the
+/// one model cell containing it (coarser grid), over all ny layers.
 class WindowAverage {
  public:
   explicit WindowAverage(const GridMapping& mapping);
@@ -55,7 +62,7 @@ class WindowAverage {
   GridMapping m_;
   int frames_ = 0;
   std::vector<double> phi_, phi_vx_, phi_vz_, sxx_, szz_, sxz_;  ///< sums per reference cell
-  double samples_per_cell_ = 0;  ///< model cells per reference cell (ratio^2 * ny)
+  double samples_per_cell_ = 0;  ///< model cells sampled per reference cell (model_per_ref^2 * ny)
 };
 
 /// The time average of several windows' fields (all of the same grid): phi and

@@ -1,7 +1,7 @@
 // The DEM comparison metrics on synthetic fields: identical fields give 0,
 // known perturbations give their known errors, the sign convention (a model
 // Cauchy stress equal to minus the DEM's compressive stress gives 0), the cell
-// selections, the mapping of finer grids, grids that do not map, and the
+// selections, the mapping of finer and coarser grids, grids that do not map, and the
 // least-squares rate.
 #include <gtest/gtest.h>
 
@@ -131,7 +131,8 @@ TEST(DemComparison, CauchyEqualToMinusDemGivesZeroOnFinerGrids) {
     g.nx = kNx * r, g.ny = ny, g.nz = kNz * r + 3;  // a taller model grid is fine
     const DemFields dem = dem_file();
     const GridMapping map = map_geometry(g, dem);
-    EXPECT_EQ(map.ratio, r);
+    EXPECT_EQ(map.model_per_ref, r);
+    EXPECT_EQ(map.ref_per_model, 1);
     WindowAverage avg(map);
     const SessionFrame f = frame_of(g, dem.windows[0].cells, r);
     for (int i = 0; i < 3; ++i) avg.add(f);
@@ -174,10 +175,86 @@ TEST(DemComparison, GridsThatDoNotMapSayWhatDiffers) {
   };
   EXPECT_NE(error({20, 1, 25, 2.0, 8.0, {0, 0, 0}}).find("h = 2 d does not divide the reference cell 2.5 d"),
             std::string::npos);
-  EXPECT_NE(error({8, 1, 10, 5.0, 8.0, {0, 0, 0}}).find("h = 5 d does not divide"), std::string::npos);
+  EXPECT_NE(error({10, 1, 14, 4.0, 8.0, {0, 0, 0}}).find("h = 4 d does not divide the reference cell 2.5 d and is "
+                                                         "not a multiple of it"),
+            std::string::npos);
+  EXPECT_NE(error({6, 1, 8, 6.25, 8.0, {0, 0, 0}}).find("is not a multiple"), std::string::npos);  // 2.5 x 2.5
+  EXPECT_NE(error({7, 1, 10, 5.0, 8.0, {0, 0, 0}}).find("the model is 35 d wide"), std::string::npos);
+  EXPECT_NE(error({8, 1, 9, 5.0, 8.0, {0, 0, 0}}).find("45 d high"), std::string::npos);
+  EXPECT_EQ(error({8, 1, 10, 5.0, 8.0, {0, 0, 0}}), "");  // h = 2 c
+  EXPECT_EQ(error({4, 1, 5, 10.0, 8.0, {0, 0, 0}}), "");  // h = 4 c
   EXPECT_NE(error({14, 1, 20, 2.5, 8.0, {0, 0, 0}}).find("the model is 35 d wide"), std::string::npos);
   EXPECT_NE(error({16, 1, 18, 2.5, 8.0, {0, 0, 0}}).find("45 d high"), std::string::npos);
   EXPECT_EQ(error({16, 1, 20, 2.5, 8.0, {0, 0, 0}}), "");
+}
+
+TEST(DemComparison, CoarserGridGivesEachReferenceCellTheModelCellContainingIt) {
+  // h = 5 d = 2 c, ny = 2: model cell (i, k) holds reference cells ix = 2i, 2i+1 and iz = 2k, 2k+1.
+  SessionGrid g{8, 2, 11, 5.0, 4.0, {0, 0, 0}};  // a taller model grid is fine
+  const GridMapping map = map_geometry(g, dem_file());
+  EXPECT_EQ(map.model_per_ref, 1);
+  EXPECT_EQ(map.ref_per_model, 2);
+  SessionFrame f;
+  f.phi.assign(g.cells(), 0);
+  f.velocity.assign(3 * g.cells(), 0);
+  f.stress.assign(6 * g.cells(), 0);
+  for (int k = 0; k < g.nz; ++k)
+    for (int j = 0; j < g.ny; ++j)
+      for (int i = 0; i < g.nx; ++i) {
+        const size_t c = (size_t(k) * g.ny + j) * g.nx + i;
+        f.phi[c] = j == 0 ? 0.2f : 0.6f;  // layer 1 carries three times the weight of layer 0
+        f.velocity[3 * c] = float(i);
+        f.velocity[3 * c + 2] = j == 0 ? -1.0f : -float(k);
+        f.stress[6 * c + 0] = -float(10 * k + i);  // Cauchy: tensile positive
+        f.stress[6 * c + 2] = -float(j);
+      }
+  WindowAverage avg(map);
+  avg.add(f);
+  avg.add(f);
+  const auto mean = avg.mean();
+  ASSERT_EQ(mean.size(), size_t(kNx * kNz));
+  for (int iz = 0; iz < kNz; ++iz)
+    for (int ix = 0; ix < kNx; ++ix) {
+      const DemCell& c = mean[iz * kNx + ix];
+      const int i = ix / 2, k = iz / 2;
+      ASSERT_NEAR(c.phi, 0.4, 1e-6) << ix << " " << iz;
+      ASSERT_NEAR(c.vx, i, 1e-5) << ix << " " << iz;
+      ASSERT_NEAR(c.vz, (0.2 * -1 + 0.6 * -k) / 0.8, 1e-5) << ix << " " << iz;
+      ASSERT_NEAR(c.sxx, 10 * k + i, 1e-4) << ix << " " << iz;  // compressive positive
+      ASSERT_NEAR(c.szz, 0.5, 1e-6) << ix << " " << iz;
+    }
+}
+
+TEST(DemComparison, CoarserGridHoldingABlockwiseFieldGivesZero) {
+  // A DEM field constant over 2 x 2 blocks, held by an h = 5 d model: no error;
+  // a DEM field that varies inside the blocks: the error of the coarse sampling.
+  SessionGrid g{8, 1, 10, 5.0, 8.0, {0, 0, 0}};
+  auto blockwise = dem_fields();
+  for (int iz = 0; iz < kNz; ++iz)
+    for (int ix = 0; ix < kNx; ++ix) blockwise[iz * kNx + ix] = dem_fields()[(iz / 2 * 2) * kNx + ix / 2 * 2];
+  SessionFrame f;
+  f.phi.assign(g.cells(), 0);
+  f.velocity.assign(3 * g.cells(), 0);
+  f.stress.assign(6 * g.cells(), 0);
+  for (int k = 0; k < g.nz; ++k)
+    for (int i = 0; i < g.nx; ++i) {
+      const size_t c = size_t(k) * g.nx + i;
+      const DemCell& r = blockwise[(2 * k) * kNx + 2 * i];
+      f.phi[c] = r.phi;
+      f.velocity[3 * c] = std::isnan(r.vx) ? 0 : r.vx;
+      f.velocity[3 * c + 2] = std::isnan(r.vz) ? 0 : r.vz;
+      f.stress[6 * c + 0] = -r.sxx, f.stress[6 * c + 2] = -r.szz, f.stress[6 * c + 4] = -r.sxz;
+    }
+  WindowAverage avg(map_geometry(g, dem_file()));
+  avg.add(f);
+  const FieldMetrics same = compare_fields(avg.mean(), blockwise, kNx, kNz);
+  EXPECT_NEAR(same.velocity_material.value, 0, 1e-6);
+  EXPECT_NEAR(same.phi.value, 0, 1e-6);
+  EXPECT_NEAR(same.stress.value, 0, 1e-6);
+  const FieldMetrics finer = compare_fields(avg.mean(), dem_fields(), kNx, kNz);
+  EXPECT_GT(finer.velocity_material.value, 0.001);
+  EXPECT_GT(finer.phi.value, 0.0001);
+  EXPECT_GT(finer.stress.value, 0.001);
 }
 
 TEST(DemComparison, TimeAverageWeightsVelocityByPhi) {
