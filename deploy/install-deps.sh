@@ -12,6 +12,7 @@ packages=(
   libtomlplusplus-dev libcli11-dev
   libgtest-dev googletest libbenchmark-dev
   python3
+  python3-matplotlib lammps   # benchmarks only: tests/bench/sweep_runtime_error.py (plot; --lammps)
 )
 
 missing=()
