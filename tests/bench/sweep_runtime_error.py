@@ -7,7 +7,8 @@ DEM reference (`granflow compare --json`) and writes:
   - a CSV: the parameters, wall and CPU seconds, tau per wall second, every
     error of compare --json (velocity material/flowing, phi, stress and its
     components, discharge rate);
-  - a PNG: wall seconds against the velocity error (flowing cells) with the
+  - a PNG: run time (CPU seconds of the single-threaded run, or wall seconds
+    with --time wall) against the velocity error (flowing cells) with the
     Pareto front marked (python3-matplotlib);
   - a Markdown table of the Pareto front (CSV name + _pareto.md).
 With --lammps it also runs LAMMPS (tests/bench/lammps/) and the model on the
@@ -27,7 +28,7 @@ tests/bench/README.md says how to run it and what it costs.
 Usage (from the repository root, after building):
   /usr/bin/python3 tests/bench/sweep_runtime_error.py --csv docs/bench/sweep.csv
   /usr/bin/python3 tests/bench/sweep_runtime_error.py --list
-  /usr/bin/python3 tests/bench/sweep_runtime_error.py --only h= --csv /tmp/h.csv
+  /usr/bin/python3 tests/bench/sweep_runtime_error.py --only 'h=5,cfl=0.25' --csv /tmp/part.csv
   /usr/bin/python3 tests/bench/sweep_runtime_error.py --lammps-only --csv docs/bench/sweep.csv
 """
 
@@ -117,7 +118,8 @@ def build_sweep(sc):
     runs = [("default", "default", {})]
     for h in (2 * h0, h0 / 2):
         runs.append((f"h={h:g}", "h", {"grid.h": h}))
-    cfls = sorted({r3(0.5 * cfl0), r3(0.75 * cfl0), r3(0.5 * (cfl0 + cfl_limit)), r3(0.98 * cfl_limit)} - {cfl0})
+    cfls = sorted({r3(0.25 * cfl0), r3(0.5 * cfl0), r3(0.75 * cfl0), r3(0.5 * (cfl0 + cfl_limit)),
+                   r3(0.98 * cfl_limit)} - {cfl0})
     for c in cfls:
         runs.append((f"cfl={c:g}", "cfl", {"numerics.cfl": c}))
     for f in (0.5, 2.0):
@@ -141,6 +143,9 @@ def build_sweep(sc):
     runs.append((f"h={h0:g} stiffness x0.25 cfl={c_hi:g}", "h+",
                  {"numerics.cfl": c_hi, "material.bulk_modulus": r3(0.25 * K0),
                   "material.shear_modulus": r3(0.25 * G0), "_scale": 0.25}))
+    c_lo = r3(0.5 * cfl0)
+    runs.append((f"h={2 * h0:g} cfl={c_lo:g}", "h+", {"grid.h": 2 * h0, "numerics.cfl": c_lo}))
+    runs.append((f"h={h0 / 2:g} cfl={c_lo:g}", "h+", {"grid.h": h0 / 2, "numerics.cfl": c_lo}))
     runs.append((f"h={h0 / 2:g} cfl={c_hi:g}", "h+", {"grid.h": h0 / 2, "numerics.cfl": c_hi}))
     runs.append((f"h={h0 / 2:g} stiffness x0.25", "h+",
                  {"grid.h": h0 / 2, "material.bulk_modulus": r3(0.25 * K0),
@@ -246,9 +251,9 @@ def read_csv(path):
 
 
 def pareto_markdown(front, xkey):
-    lines = ["| run | h (d) | cfl | discrete interval | K, G scale | wall s | tau / wall s | v_flow | v_mat | "
+    lines = ["| run | h (d) | cfl | discrete interval | K, G scale | CPU s | wall s | tau / wall s | v_flow | v_mat | "
              "phi | stress | discharge |",
-             "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in front:
         mode = r["discrete_mode"]
         interval = (f"fixed {int(r['fixed_interval'])} steps" if mode == "fixed" else
@@ -256,7 +261,7 @@ def pareto_markdown(front, xkey):
                     f"adaptive {r['max_displacement']:g} d")
         de = r.get("discharge_error")
         lines.append(f"| {r['name']} | {r['h']:g} | {r['cfl']:g} | {interval} | x{r['stiffness_scale']:g} | "
-                     f"{r['wall_seconds']:.1f} | {r['tau_per_wall_second']:.2f} | {r['velocity_flowing']:.3f} | "
+                     f"{r['cpu_seconds']:.1f} | {r['wall_seconds']:.1f} | {r['tau_per_wall_second']:.2f} | {r['velocity_flowing']:.3f} | "
                      f"{r['velocity_material']:.3f} | {r['phi']:.4f} | {r['stress']:.3f} | "
                      f"{'' if de is None else f'{de:+.3f}'} |")
     return "\n".join(lines) + "\n"
@@ -288,7 +293,8 @@ def plot(path, rows, front, xkey, ykey, title):
     ax.step(fx, fy, where="post", color="red", lw=1.2, zorder=2, label="Pareto front")
     ax.scatter(fx, fy, s=160, facecolors="none", edgecolors="red", lw=1.5, zorder=4)
     ax.set_xscale("log")
-    ax.set_xlabel("wall seconds per run" if xkey == "wall_seconds" else "CPU seconds per run")
+    ax.set_xlabel("wall seconds per run" if xkey == "wall_seconds" else
+                  "CPU seconds per run (single-threaded: the wall time on a free core)")
     ax.set_ylabel("velocity error, relative L2 over flowing cells (time-averaged)")
     ax.set_title(title, fontsize=9)
     ax.grid(True, which="both", alpha=0.3)
@@ -403,10 +409,13 @@ def main():
     ap.add_argument("--duration", type=float, default=20.0, help="sim time per run, tau (default 20)")
     ap.add_argument("--csv", default="sweep_runtime_error.csv", help="CSV to write (the PNG and _pareto.md beside)")
     ap.add_argument("--png", help="PNG to write (default: the CSV's name with .png)")
-    ap.add_argument("--only", help="run only the sweep entries whose name contains this")
+    ap.add_argument("--only", help="comma-separated run names (or parts of names) to run, of those --list shows")
     ap.add_argument("--list", action="store_true", help="list the runs and exit")
+    ap.add_argument("--append", action="store_true", help="add the rows to an existing --csv (e.g. with --only)")
     ap.add_argument("--replot", action="store_true", help="no runs: plot and tabulate an existing --csv")
-    ap.add_argument("--time", choices=["wall", "cpu"], default="wall", help="run time axis of the front/plot")
+    ap.add_argument("--time", choices=["cpu", "wall"], default="cpu",
+                    help="run time of the front and the plot: CPU seconds of the (single-threaded) run, what it "
+                         "takes on a free core (default), or wall seconds (depends on the machine's load)")
     ap.add_argument("--lammps", action="store_true", help="also run LAMMPS and the model side by side")
     ap.add_argument("--lammps-only", action="store_true", help="only the LAMMPS side by side, no sweep")
     ap.add_argument("--lammps-tau", type=float, default=2.0, help="sim time of the side by side, tau (default 2)")
@@ -437,8 +446,10 @@ def main():
     else:
         sc = effective_scene(args.granflow, args.scene)
         runs, cfl_limit = build_sweep(sc)
-        if args.only:
-            runs = [r for r in runs if args.only in r[0]]
+        if args.only:  # comma-separated: a name runs that entry, other text every entry containing it
+            wanted = [w.strip() for w in args.only.split(",") if w.strip()]
+            names = {r[0] for r in runs}
+            runs = [r for r in runs if any(r[0] == w if w in names else w in r[0] for w in wanted)]
         log(f"scene {args.scene} at commit {commit}: defaults h {sc['grid']['h']:g} d, cfl {sc['numerics']['cfl']:g} "
             f"(predicted limit {cfl_limit:.3f}), K {sc['material']['bulk_modulus']:g}, "
             f"G {sc['material']['shear_modulus']:g}, discrete max_displacement "
@@ -451,7 +462,7 @@ def main():
         work = args.work or tempfile.mkdtemp(prefix="granflow_sweep_")
         os.makedirs(work, exist_ok=True)
         K0 = sc["material"]["bulk_modulus"]
-        rows, t_start = [], time.monotonic()
+        rows, t_start = (read_csv(args.csv) if args.append and os.path.exists(args.csv) else []), time.monotonic()
         for i, (name, group, ov) in enumerate(runs, 1):
             log(f"[{i}/{len(runs)}] {name} ({' '.join(set_args(ov)[1::2]) or 'defaults'}) ...")
             row = run_one(args, name, group, ov, K0, commit, cpu, work)
