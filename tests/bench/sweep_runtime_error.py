@@ -134,24 +134,33 @@ def build_sweep(sc):
                      {"material.bulk_modulus": r3(s * K0), "material.shear_modulus": r3(s * G0), "_scale": s}))
     # Combinations: the coarse grid with the cheaper settings, the fine grid with the default ones.
     c_hi = r3(0.5 * (cfl0 + cfl_limit))
-    runs.append((f"h={2 * h0:g} cfl={c_hi:g}", "h+", {"grid.h": 2 * h0, "numerics.cfl": c_hi}))
-    runs.append((f"h={2 * h0:g} stiffness x0.25", "h+",
+    runs.append((f"h={2 * h0:g} cfl={c_hi:g}", "combined", {"grid.h": 2 * h0, "numerics.cfl": c_hi}))
+    runs.append((f"h={2 * h0:g} stiffness x0.25", "combined",
                  {"grid.h": 2 * h0, "material.bulk_modulus": r3(0.25 * K0),
                   "material.shear_modulus": r3(0.25 * G0), "_scale": 0.25}))
-    runs.append((f"h={2 * h0:g} max_displacement={r3(2 * disp0):g}", "h+",
+    runs.append((f"h={2 * h0:g} max_displacement={r3(2 * disp0):g}", "combined",
                  {"grid.h": 2 * h0, "discrete.max_displacement": r3(min(2.0, 2 * disp0))}))
-    runs.append((f"h={h0:g} stiffness x0.25 cfl={c_hi:g}", "h+",
+    runs.append((f"h={h0:g} stiffness x0.25 cfl={c_hi:g}", "combined",
                  {"numerics.cfl": c_hi, "material.bulk_modulus": r3(0.25 * K0),
                   "material.shear_modulus": r3(0.25 * G0), "_scale": 0.25}))
     c_lo = r3(0.5 * cfl0)
-    runs.append((f"h={2 * h0:g} cfl={c_lo:g}", "h+", {"grid.h": 2 * h0, "numerics.cfl": c_lo}))
-    runs.append((f"h={h0 / 2:g} cfl={c_lo:g}", "h+", {"grid.h": h0 / 2, "numerics.cfl": c_lo}))
-    runs.append((f"h={h0 / 2:g} cfl={c_hi:g}", "h+", {"grid.h": h0 / 2, "numerics.cfl": c_hi}))
-    runs.append((f"h={h0 / 2:g} stiffness x0.25", "h+",
+    runs.append((f"h={2 * h0:g} cfl={c_lo:g}", "combined", {"grid.h": 2 * h0, "numerics.cfl": c_lo}))
+    runs.append((f"h={h0 / 2:g} cfl={c_lo:g}", "combined", {"grid.h": h0 / 2, "numerics.cfl": c_lo}))
+    runs.append((f"h={h0 / 2:g} cfl={c_hi:g}", "combined", {"grid.h": h0 / 2, "numerics.cfl": c_hi}))
+    runs.append((f"h={h0 / 2:g} stiffness x0.25", "combined",
                  {"grid.h": h0 / 2, "material.bulk_modulus": r3(0.25 * K0),
                   "material.shear_modulus": r3(0.25 * G0), "_scale": 0.25}))
-    runs.append((f"h={h0 / 2:g} max_displacement={r3(0.5 * disp0):g}", "h+",
+    runs.append((f"h={h0 / 2:g} max_displacement={r3(0.5 * disp0):g}", "combined",
                  {"grid.h": h0 / 2, "discrete.max_displacement": r3(0.5 * disp0)}))
+    # The cheap accurate corner: a small time step (cfl or stiffness) with a long discrete interval.
+    runs.append((f"cfl={c_lo:g} max_interval=0.2", "combined",
+                 {"numerics.cfl": c_lo, "discrete.max_displacement": 2.0, "discrete.max_interval": 0.2}))
+    runs.append(("stiffness x4 max_interval=0.2", "combined",
+                 {"material.bulk_modulus": r3(4 * K0), "material.shear_modulus": r3(4 * G0), "_scale": 4.0,
+                  "discrete.max_displacement": 2.0, "discrete.max_interval": 0.2}))
+    runs.append((f"stiffness x4 cfl={c_lo:g}", "combined",
+                 {"material.bulk_modulus": r3(4 * K0), "material.shear_modulus": r3(4 * G0), "_scale": 4.0,
+                  "numerics.cfl": c_lo}))
     return runs, cfl_limit
 
 
@@ -281,7 +290,7 @@ def plot(path, rows, front, xkey, ykey, title):
     for r in ok:
         markers.setdefault(r["h"], "osD^v"[len(markers) % 5])
     colours = {"default": "black", "h": "tab:purple", "cfl": "tab:blue", "discrete": "tab:green",
-               "stiffness": "tab:orange", "h+": "tab:red"}
+               "stiffness": "tab:orange", "combined": "tab:red"}
     seen = set()
     for r in ok:
         key = (r["group"], r["h"])
