@@ -285,7 +285,7 @@ def plot(path, rows, front, xkey, ykey, title):
         log("no matplotlib (apt install python3-matplotlib, run with /usr/bin/python3): no PNG")
         return
     ok = [r for r in rows if r.get("status") == "ok" and r.get(ykey) is not None]
-    fig, ax = plt.subplots(figsize=(9, 6))
+    fig, ax = plt.subplots(figsize=(11, 6.5))
     markers = {}
     for r in ok:
         markers.setdefault(r["h"], "osD^v"[len(markers) % 5])
@@ -302,12 +302,13 @@ def plot(path, rows, front, xkey, ykey, title):
     ax.step(fx, fy, where="post", color="red", lw=1.2, zorder=2, label="Pareto front")
     ax.scatter(fx, fy, s=160, facecolors="none", edgecolors="red", lw=1.5, zorder=4)
     ax.set_xscale("log")
+    ax.set_yscale("log")
     ax.set_xlabel("wall seconds per run" if xkey == "wall_seconds" else
                   "CPU seconds per run (single-threaded: the wall time on a free core)")
     ax.set_ylabel("velocity error, relative L2 over flowing cells (time-averaged)")
     ax.set_title(title, fontsize=9)
     ax.grid(True, which="both", alpha=0.3)
-    ax.legend(fontsize=7, loc="best")
+    ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0))
     fig.tight_layout()
     fig.savefig(path, dpi=130)
     plt.close(fig)
