@@ -12,6 +12,8 @@ packages=(
   libtomlplusplus-dev libcli11-dev
   libgtest-dev googletest libbenchmark-dev
   python3
+  libfastrtps-dev libfastcdr-dev fastddsgen default-jre-headless
+  iproute2 util-linux
   python3-matplotlib lammps   # benchmarks only: tests/bench/sweep_runtime_error.py (plot; --lammps)
 )
 

@@ -1,0 +1,66 @@
+#include "dds/topic_qos.hh"
+
+namespace granflow::dds {
+
+namespace fdds = eprosima::fastdds::dds;
+
+namespace {
+
+/// The policies writer and reader share for a topic.
+struct TopicPolicies {
+  fdds::ReliabilityQosPolicyKind reliability = fdds::RELIABLE_RELIABILITY_QOS;
+  fdds::DurabilityQosPolicyKind durability = fdds::VOLATILE_DURABILITY_QOS;
+  fdds::HistoryQosPolicyKind history = fdds::KEEP_LAST_HISTORY_QOS;
+  int depth = 1;
+  bool asynchronous = false;  ///< writer: hand samples to Fast DDS's sender thread
+};
+
+TopicPolicies policies(TopicKind kind) {
+  TopicPolicies p;
+  switch (kind) {
+    case TopicKind::command:
+    case TopicKind::ack:
+      p.history = fdds::KEEP_ALL_HISTORY_QOS;
+      p.depth = 100;
+      break;
+    case TopicKind::state:
+    case TopicKind::status:
+      p.durability = fdds::TRANSIENT_LOCAL_DURABILITY_QOS;
+      break;
+    case TopicKind::fields:
+      p.asynchronous = true;
+      break;
+    case TopicKind::particles:
+      p.reliability = fdds::BEST_EFFORT_RELIABILITY_QOS;
+      p.asynchronous = true;
+      break;
+  }
+  return p;
+}
+
+}  // namespace
+
+fdds::DataWriterQos writer_qos(TopicKind kind) {
+  const TopicPolicies p = policies(kind);
+  fdds::DataWriterQos qos = fdds::DATAWRITER_QOS_DEFAULT;
+  qos.reliability().kind = p.reliability;
+  qos.durability().kind = p.durability;
+  qos.history().kind = p.history;
+  qos.history().depth = p.depth;
+  qos.endpoint().history_memory_policy = eprosima::fastrtps::rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
+  if (p.asynchronous) qos.publish_mode().kind = fdds::ASYNCHRONOUS_PUBLISH_MODE;
+  return qos;
+}
+
+fdds::DataReaderQos reader_qos(TopicKind kind) {
+  const TopicPolicies p = policies(kind);
+  fdds::DataReaderQos qos = fdds::DATAREADER_QOS_DEFAULT;
+  qos.reliability().kind = p.reliability;
+  qos.durability().kind = p.durability;
+  qos.history().kind = p.history;
+  qos.history().depth = p.depth;
+  qos.endpoint().history_memory_policy = eprosima::fastrtps::rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
+  return qos;
+}
+
+}  // namespace granflow::dds
