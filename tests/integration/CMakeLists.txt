@@ -11,7 +11,7 @@ add_dependencies(granflow_integration_tests granflow)
 gtest_discover_tests(granflow_integration_tests DISCOVERY_MODE PRE_TEST PROPERTIES TIMEOUT 120 LABELS integration)
 
 # DDS tests: real participants in separate processes, every one inside a
-# private network namespace (tests/support/netns-launch runs the test binary,
+# private network namespace (deploy/netns-launch runs the test binary,
 # for discovery and for each case).
 add_executable(dds_frame_source ${CMAKE_SOURCE_DIR}/tests/support/dds_frame_source.cc)
 target_link_libraries(dds_frame_source PRIVATE granflow_dds)
@@ -20,5 +20,5 @@ target_compile_definitions(granflow_dds_tests PRIVATE DDS_FRAME_SOURCE="$<TARGET
 target_link_libraries(granflow_dds_tests PRIVATE granflow_dds granflow_model granflow_test_support GTest::gtest_main)
 add_dependencies(granflow_dds_tests dds_frame_source)
 set_target_properties(granflow_dds_tests PROPERTIES
-  CROSSCOMPILING_EMULATOR ${CMAKE_SOURCE_DIR}/tests/support/netns-launch)
+  CROSSCOMPILING_EMULATOR ${CMAKE_SOURCE_DIR}/deploy/netns-launch)
 gtest_discover_tests(granflow_dds_tests DISCOVERY_MODE PRE_TEST PROPERTIES TIMEOUT 120 LABELS "integration;dds")

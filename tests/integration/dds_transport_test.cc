@@ -1,7 +1,7 @@
 // DDS transports: two real processes exchange seed-silo-sized FieldFrames
 // over the loopback-only transports; profiles cannot turn the built-in
 // transports back on; a broken profile is a config error. Runs inside a
-// private network namespace (tests/support/netns-launch).
+// private network namespace (deploy/netns-launch).
 #include <gtest/gtest.h>
 
 #include <chrono>
