@@ -49,9 +49,9 @@ LAMMPS_DIR = os.path.join(ROOT, "tests", "bench", "lammps")
 
 METRICS = ["velocity_material", "velocity_flowing", "phi", "stress", "stress_xx", "stress_zz", "stress_xz"]
 PARAMS = ["h", "cfl", "discrete_mode", "max_displacement", "fixed_interval", "max_interval", "stiffness_scale",
-          "bulk_modulus", "shear_modulus"]
+          "bulk_modulus", "shear_modulus", "hourglass"]
 COLUMNS = (["name", "group"] + PARAMS +
-           ["status", "sim_time", "dt", "continuum_steps", "discrete_steps", "wall_seconds", "cpu_seconds",
+           ["status", "sim_time", "dt", "dt_mean", "continuum_steps", "discrete_steps", "wall_seconds", "cpu_seconds",
             "run_wall_seconds", "tau_per_wall_second"] +
            METRICS + ["model_rate", "dem_rate", "discharge_error", "commit"])
 
@@ -103,8 +103,10 @@ def git_commit():
     return (r.stdout.strip() or "unknown") + ("+dirty" if dirty else "")
 
 
-def build_sweep(sc):
-    """The runs: (name, group, {key: value} overrides), from the scene's defaults sc."""
+def build_sweep(sc, dt_study=False):
+    """The runs: (name, group, {key: value} overrides), from the scene's defaults sc. dt_study adds the
+    time-step convergence runs: cfl down to 1/8 of the default with the hourglass damping as it is (a
+    fraction per step) and off, and the damping scaled with the step (the same fraction per tau)."""
     h0 = sc["grid"]["h"]
     cfl0 = sc["numerics"]["cfl"]
     z = sc["numerics"]["elastic_damping"]
@@ -161,6 +163,14 @@ def build_sweep(sc):
     runs.append((f"stiffness x4 cfl={c_lo:g}", "combined",
                  {"material.bulk_modulus": r3(4 * K0), "material.shear_modulus": r3(4 * G0), "_scale": 4.0,
                   "numerics.cfl": c_lo}))
+    if dt_study:
+        hg0 = sc["numerics"]["hourglass"]
+        runs.append((f"cfl={r3(cfl0 / 8):g}", "dt study", {"numerics.cfl": r3(cfl0 / 8)}))
+        for f in (1, 2, 4, 8):
+            runs.append((f"hourglass=0 cfl={r3(cfl0 / f):g}", "dt study",
+                         {"numerics.hourglass": 0, "numerics.cfl": r3(cfl0 / f)}))
+        runs.append((f"hourglass={r3(hg0 / 2):g} cfl={r3(cfl0 / 2):g}", "dt study",
+                     {"numerics.hourglass": r3(hg0 / 2), "numerics.cfl": r3(cfl0 / 2)}))
     return runs, cfl_limit
 
 
@@ -174,6 +184,7 @@ def params_of(sc, overrides, K0):
         "max_displacement": d["max_displacement"], "fixed_interval": fixed, "max_interval": d["max_interval"],
         "stiffness_scale": overrides.get("_scale", round(sc["material"]["bulk_modulus"] / K0, 6)),
         "bulk_modulus": sc["material"]["bulk_modulus"], "shear_modulus": sc["material"]["shear_modulus"],
+        "hourglass": sc["numerics"]["hourglass"],
     }
 
 
@@ -207,6 +218,7 @@ def run_one(args, name, group, overrides, K0, commit, cpu, work):
                discrete_steps=s.get("discrete_steps"), run_wall_seconds=s.get("wall_seconds"))
     if code == 0 and row["sim_time"]:
         row["tau_per_wall_second"] = row["sim_time"] / wall
+        add_derived(row)
         cmd = [args.granflow, "compare", h5, "--dem", args.dem, "--discharge", args.discharge,
                "--until", str(args.duration), "--json", cmp_json]
         r = subprocess.run(cmd, capture_output=True, text=True)
@@ -225,6 +237,12 @@ def run_one(args, name, group, overrides, K0, commit, cpu, work):
             if os.path.exists(p):
                 os.remove(p)
     return row
+
+
+def add_derived(row):
+    """dt_mean: sim time / continuum steps (the final dt varies with the jet's speed)."""
+    if row.get("dt_mean") is None and row.get("sim_time") and row.get("continuum_steps"):
+        row["dt_mean"] = row["sim_time"] / row["continuum_steps"]
 
 
 def pareto_front(rows, xkey, ykey):
@@ -260,16 +278,16 @@ def read_csv(path):
 
 
 def pareto_markdown(front, xkey):
-    lines = ["| run | h (d) | cfl | discrete interval | K, G scale | CPU s | wall s | tau / wall s | v_flow | v_mat | "
+    lines = ["| run | h (d) | cfl | mean dt (tau) | discrete interval | K, G scale | CPU s | wall s | tau / wall s | v_flow | v_mat | "
              "phi | stress | discharge |",
-             "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in front:
         mode = r["discrete_mode"]
         interval = (f"fixed {int(r['fixed_interval'])} steps" if mode == "fixed" else
                     f"every {r['max_interval']:g} tau" if mode == "max_interval" else
                     f"adaptive {r['max_displacement']:g} d")
         de = r.get("discharge_error")
-        lines.append(f"| {r['name']} | {r['h']:g} | {r['cfl']:g} | {interval} | x{r['stiffness_scale']:g} | "
+        lines.append(f"| {r['name']} | {r['h']:g} | {r['cfl']:g} | {r['dt_mean']:.4f} | {interval} | x{r['stiffness_scale']:g} | "
                      f"{r['cpu_seconds']:.1f} | {r['wall_seconds']:.1f} | {r['tau_per_wall_second']:.2f} | {r['velocity_flowing']:.3f} | "
                      f"{r['velocity_material']:.3f} | {r['phi']:.4f} | {r['stress']:.3f} | "
                      f"{'' if de is None else f'{de:+.3f}'} |")
@@ -290,7 +308,7 @@ def plot(path, rows, front, xkey, ykey, title):
     for r in ok:
         markers.setdefault(r["h"], "osD^v"[len(markers) % 5])
     colours = {"default": "black", "h": "tab:purple", "cfl": "tab:blue", "discrete": "tab:green",
-               "stiffness": "tab:orange", "combined": "tab:red"}
+               "stiffness": "tab:orange", "combined": "tab:red", "dt study": "tab:brown"}
     seen = set()
     for r in ok:
         key = (r["group"], r["h"])
@@ -421,6 +439,9 @@ def main():
     ap.add_argument("--png", help="PNG to write (default: the CSV's name with .png)")
     ap.add_argument("--only", help="comma-separated run names (or parts of names) to run, of those --list shows")
     ap.add_argument("--list", action="store_true", help="list the runs and exit")
+    ap.add_argument("--dt-study", action="store_true",
+                    help="add the time-step convergence runs (cfl to 1/8 of the default, hourglass damping off "
+                         "or scaled with the step)")
     ap.add_argument("--append", action="store_true", help="add the rows to an existing --csv (e.g. with --only)")
     ap.add_argument("--replot", action="store_true", help="no runs: plot and tabulate an existing --csv")
     ap.add_argument("--time", choices=["cpu", "wall"], default="cpu",
@@ -453,9 +474,12 @@ def main():
 
     if args.replot:
         rows = read_csv(args.csv)
+        for r in rows:
+            add_derived(r)
+        write_csv(args.csv, rows)  # the same rows, with columns added since they were measured
     else:
         sc = effective_scene(args.granflow, args.scene)
-        runs, cfl_limit = build_sweep(sc)
+        runs, cfl_limit = build_sweep(sc, args.dt_study)
         if args.only:  # comma-separated: a name runs that entry, other text every entry containing it
             wanted = [w.strip() for w in args.only.split(",") if w.strip()]
             names = {r[0] for r in runs}
