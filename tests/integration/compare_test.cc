@@ -2,7 +2,8 @@
 // 6 d DEM reference (windows 0-2, 2-4, 4-6 via --until 6; overall from 4) gives
 // finite metrics and a discharge rate within a factor 1.5 of the DEM's; a
 // session shorter than the compared windows, too few frames, and a grid that
-// does not map (h = 2) are errors (65) saying what differs.
+// does not map (h = 2) are errors (65) saying what differs; a coarser grid
+// (h = 5 = 2 x 2.5 d) is compared on every reference cell.
 #include <gtest/gtest.h>
 
 #include <string>
@@ -82,6 +83,29 @@ TEST(Compare, MismatchedGridSaysWhatDiffers) {
   r = granflow({"compare", h5, "--dem", kFields, "--until", "2"});
   EXPECT_EQ(r.exit_code, 65) << r.err;
   EXPECT_NE(r.err.find("h = 2 d does not divide the reference cell 2.5 d"), std::string::npos) << r.err;
+}
+
+TEST(Compare, CoarserGridIsComparedOnEveryReferenceCell) {
+  test::TempDir tmp;
+  const std::string h5 = tmp.file("h5.h5"), json = tmp.file("h5.json");
+  auto r = granflow({"run", kW40, "--duration", "2", "--frame-every", "0.1", "--set", "discrete.enabled=false",
+                     "--set", "grid.h=5", "--out", h5, "-q"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  r = granflow({"compare", h5, "--dem", kFields, "--until", "2", "--from", "0", "--json", json});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto check = python(R"(
+import json, math, sys
+j = json.load(open(sys.argv[1]))
+g = j["grid"]
+assert g["model_h"] == 5 and g["reference_cells_per_model_cell"] == 2 and g["model_cells_per_reference_cell"] == 1, g
+m = j["overall"]["metrics"]
+# The same cells as a 2.5 d model would be compared on (the DEM's selection): 16 x 20 reference cells.
+assert m["velocity_material"]["cells"] > 200 and m["phi"]["cells"] > 150, m
+for k in ("velocity_material", "phi", "stress"):
+    assert math.isfinite(m[k]["value"]) and m[k]["value"] >= 0, (k, m[k])
+)",
+                            {json});
+  EXPECT_EQ(check.exit_code, 0) << check.err;
 }
 
 TEST(Compare, HelpHasAnExample) {
