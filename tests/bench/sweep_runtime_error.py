@@ -301,7 +301,7 @@ def plot(path, rows, front, xkey, ykey, title):
         import matplotlib.pyplot as plt
     except ImportError:
         log("no matplotlib (apt install python3-matplotlib, run with /usr/bin/python3): no PNG")
-        return
+        return False
     ok = [r for r in rows if r.get("status") == "ok" and r.get(ykey) is not None]
     fig, ax = plt.subplots(figsize=(11, 6.5))
     markers = {}
@@ -330,6 +330,7 @@ def plot(path, rows, front, xkey, ykey, title):
     fig.tight_layout()
     fig.savefig(path, dpi=130)
     plt.close(fig)
+    return True
 
 
 # ---- LAMMPS side by side -----------------------------------------------------------------------
@@ -458,6 +459,7 @@ def main():
 
     if not args.replot and not os.access(args.granflow, os.X_OK):
         sys.exit(f"{args.granflow}: not found; build first (cmake --build build)")
+    os.makedirs(os.path.dirname(os.path.abspath(args.csv)), exist_ok=True)
     base = os.path.splitext(args.csv)[0]
     png = args.png or base + ".png"
     xkey = "wall_seconds" if args.time == "wall" else "cpu_seconds"
@@ -523,10 +525,10 @@ def main():
         f.write(md)
     print("\nPareto front (run time against velocity error, flowing cells):\n" + md)
     commits = sorted({r["commit"] for r in rows})
-    plot(png, rows, front, xkey, "velocity_flowing",
+    plotted = plot(png, rows, front, xkey, "velocity_flowing",
          f"{os.path.basename(args.scene)}, {args.duration:g} tau, against the 6 d DEM reference "
          f"(t >= 5 tau time-averaged); commit {', '.join(commits)}")
-    log(f"wrote {png} and {base}_pareto.md")
+    log(f"wrote {png + ' and ' if plotted else ''}{base}_pareto.md")
 
 
 if __name__ == "__main__":
