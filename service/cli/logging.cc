@@ -5,7 +5,7 @@
 namespace granflow {
 
 const std::vector<std::string>& log_subsystems() {
-  static const std::vector<std::string> names{"cli", "io", "model"};
+  static const std::vector<std::string> names{"cli", "io", "model", "daemon", "dds"};
   return names;
 }
 

@@ -1,5 +1,6 @@
-// Logging: one spdlog logger per subsystem ("cli", "io", "model"), all writing
-// to stderr through one sink (coloured on a terminal). The model library never
+// Logging: one spdlog logger per subsystem ("cli", "io", "model", and
+// granflowd's "daemon", "dds"), all writing to stderr through one sink
+// (coloured on a terminal). The model library never
 // logs; the CLI logs what the model reports on the "model" logger.
 #pragma once
 

@@ -5,7 +5,6 @@
 #include <csignal>
 #include <cstdlib>
 #include <exception>
-#include <filesystem>
 #include <limits>
 #include <memory>
 
@@ -18,7 +17,6 @@
 #include "io/scene_file.hh"
 #include "io/session_writer.hh"
 #include "cli/run_model.hh"
-#include "io/packing_cache.hh"
 #include "model/errors.hh"
 
 namespace granflow {
@@ -45,17 +43,10 @@ class Stopwatch {
 };
 
 void record_frame(SessionWriter& writer, const RunModel& model) {
-  const ContinuumSolver& solver = model.continuum();
-  const std::vector<double> velocity = solver.cell_velocity();
-  writer.append({.time = solver.time(),
-                 .step = solver.steps(),
-                 .phi = solver.phi(),
-                 .velocity = velocity,
-                 .stress = solver.stress(),
-                 .surface = solver.level_set(),
-                 .discharged = model.discharged(),
-                 .particles_in = model.particles_in()});
-  logger("io")->debug("frame {} at t = {:.6g} tau (step {})", writer.frames() - 1, solver.time(), solver.steps());
+  std::vector<double> velocity;
+  writer.append(model.frame(velocity));
+  logger("io")->debug("frame {} at t = {:.6g} tau (step {})", writer.frames() - 1, model.time(),
+                      model.continuum().steps());
 }
 
 void record_particles(SessionWriter& writer, const RunModel& model) {
@@ -70,31 +61,6 @@ std::string phases_text(const std::vector<std::pair<std::string, double>>& phase
   return out.empty() ? "none" : out;
 }
 
-/// The model the scene asks for: coupled from its packing (generated, cached,
-/// or read from a file), or the continuum alone.
-std::unique_ptr<RunModel> make_model(const Scene& scene) {
-  if (!scene.discrete.enabled) {
-    logger("model")->info("continuum alone (discrete.enabled = false)");
-    return std::make_unique<RunModel>(scene);
-  }
-  auto io = logger("io");
-  if (scene.packing.source != "generate") {
-    io->info("packing: reading {}", scene.packing.source);
-  } else {
-    const std::string dir = scene.packing.cache ? default_packing_cache_dir() : "";
-    const std::string entry = dir.empty() ? "" : packing_cache_file(packing_request(scene), dir);
-    if (!entry.empty() && std::filesystem::exists(entry))
-      io->info("packing: seed {} from the cache {}", scene.packing.seed, entry);
-    else
-      io->info("packing: generating seed {} (not cached{}): this may take a few seconds (~10 s for 80k particles)",
-               scene.packing.seed, dir.empty() ? "" : ", will be stored in " + dir);
-  }
-  const Stopwatch clock;
-  Particles particles = initial_packing(scene, default_packing_cache_dir());
-  io->info("packing: {} particles in {:.3g} s", particles.size(), clock.seconds());
-  return std::make_unique<RunModel>(scene, std::move(particles));
-}
-
 /// "12345 in, 678 out" for the progress output of a coupled run; "" otherwise.
 std::string particle_counts(const RunModel& model) {
   return model.coupled() ? fmt::format("{} in, {} out", model.particles_in(), model.discharged()) : std::string();
@@ -104,7 +70,7 @@ std::string particle_counts(const RunModel& model) {
 void run_model(const RunOptions& o, const Scene& scene, RunSummary& summary, std::unique_ptr<RunModel>& model,
                std::unique_ptr<SessionWriter>& writer) {
   auto log = logger("model");
-  model = make_model(scene);
+  model = make_run_model(scene);
   const ContinuumSolver& solver = model->continuum();
   const Grid& g = solver.grid();
   log->info("grid {} x {} x {} cells, h = {:g} d, hy = {:g} d; c_p = {:.4g} d/tau, dt = {:.4g} tau", g.nx, g.ny, g.nz,

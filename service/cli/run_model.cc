@@ -1,7 +1,11 @@
 #include "cli/run_model.hh"
 
+#include <chrono>
 #include <cmath>
+#include <filesystem>
 
+#include "cli/logging.hh"
+#include "io/packing_cache.hh"
 #include "model/coupled_model.hh"
 
 namespace granflow {
@@ -21,6 +25,16 @@ void RunModel::advance_to(double t) {
   if (coupled_) coupled_->advance_to(t);
   else continuum_->advance_to(t);
 }
+
+void RunModel::step() {
+  if (coupled_) coupled_->step();
+  else continuum_->step();
+}
+
+ContinuumSolver& RunModel::solver() { return coupled_ ? coupled_->continuum() : *continuum_; }
+void RunModel::set_orifice_open(bool open) { solver().set_orifice_open(open); }
+void RunModel::set_orifice_width(double width) { solver().set_orifice_width(width); }
+void RunModel::set_push_speed(double speed) { solver().set_push_speed(speed); }
 
 const ContinuumSolver& RunModel::continuum() const { return coupled_ ? coupled_->continuum() : *continuum_; }
 
@@ -49,6 +63,43 @@ double RunModel::phi_mean() const {
   for (size_t c = 0; c < phi.size(); ++c)
     if (fill[c] >= 1.0) sum += phi[c], ++count;
   return count > 0 ? sum / count : NAN;
+}
+
+FrameView RunModel::frame(std::vector<double>& velocity) const {
+  const ContinuumSolver& s = continuum();
+  velocity = s.cell_velocity();
+  return {.time = s.time(),
+          .step = s.steps(),
+          .phi = s.phi(),
+          .velocity = velocity,
+          .stress = s.stress(),
+          .surface = s.level_set(),
+          .discharged = discharged(),
+          .particles_in = particles_in()};
+}
+
+std::unique_ptr<RunModel> make_run_model(const Scene& scene) {
+  if (!scene.discrete.enabled) {
+    logger("model")->info("continuum alone (discrete.enabled = false)");
+    return std::make_unique<RunModel>(scene);
+  }
+  auto io = logger("io");
+  if (scene.packing.source != "generate") {
+    io->info("packing: reading {}", scene.packing.source);
+  } else {
+    const std::string dir = scene.packing.cache ? default_packing_cache_dir() : "";
+    const std::string entry = dir.empty() ? "" : packing_cache_file(packing_request(scene), dir);
+    if (!entry.empty() && std::filesystem::exists(entry))
+      io->info("packing: seed {} from the cache {}", scene.packing.seed, entry);
+    else
+      io->info("packing: generating seed {} (not cached{}): this may take a few seconds (~10 s for 80k particles)",
+               scene.packing.seed, dir.empty() ? "" : ", will be stored in " + dir);
+  }
+  const auto start = std::chrono::steady_clock::now();
+  Particles particles = initial_packing(scene, default_packing_cache_dir());
+  io->info("packing: {} particles in {:.3g} s", particles.size(),
+           std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+  return std::make_unique<RunModel>(scene, std::move(particles));
 }
 
 }  // namespace granflow

@@ -9,6 +9,7 @@
 #include <utility>
 #include <vector>
 
+#include "io/session_writer.hh"
 #include "model/continuum_solver.hh"
 #include "model/particles.hh"
 #include "model/scene.hh"
@@ -32,6 +33,13 @@ class RunModel {
   EquilibriumReport relax_to_equilibrium();
   /// Steps until time() == t, tau.
   void advance_to(double t);
+  /// One continuum step (and the discrete step due with it), of the solver's dt.
+  void step();
+
+  // --- boundary commands (take effect at the next step) ---
+  void set_orifice_open(bool open);
+  void set_orifice_width(double width);  ///< d; > 0
+  void set_push_speed(double speed);     ///< sqrt(g d), + is up
 
   bool coupled() const { return coupled_ != nullptr; }
   const ContinuumSolver& continuum() const;
@@ -53,9 +61,21 @@ class RunModel {
   /// Mean phi over the cells full of material (fill >= 1); NaN if there are none.
   double phi_mean() const;
 
+  /// The fields of the current step as the session file and the FieldFrame
+  /// carry them (docs/session.md); the cell-centre velocity is computed into
+  /// `velocity` (reused between calls), which the view points into.
+  FrameView frame(std::vector<double>& velocity) const;
+
  private:
+  ContinuumSolver& solver();
+
   std::unique_ptr<ContinuumSolver> continuum_;  ///< the continuum alone, or null
   std::unique_ptr<CoupledModel> coupled_;       ///< the coupled model, or null
 };
+
+/// The model the scene asks for: coupled from its packing (generated, cached,
+/// or read from a file), or the continuum alone; logs where the packing comes
+/// from on the "io" logger. Shared by `granflow run` and granflowd.
+std::unique_ptr<RunModel> make_run_model(const Scene& scene);
 
 }  // namespace granflow

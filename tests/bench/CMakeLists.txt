@@ -12,3 +12,11 @@ set_target_properties(bench_packing PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_
 add_executable(bench_coupled bench_coupled.cc)
 target_link_libraries(bench_coupled PRIVATE granflow_io granflow_model benchmark::benchmark)
 set_target_properties(bench_coupled PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+# granflowd's DDS figures (FieldFrame latency and rate between two processes,
+# the daemon's pace and idle CPU); run it inside deploy/netns-launch.
+add_executable(bench_dds_frames bench_dds_frames.cc)
+target_compile_definitions(bench_dds_frames PRIVATE
+  GRANFLOWD_BIN="$<TARGET_FILE:granflowd>" GRANFLOW_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+target_link_libraries(bench_dds_frames PRIVATE granflow_daemon granflow_test_support CLI11::CLI11)
+add_dependencies(bench_dds_frames granflowd)
+set_target_properties(bench_dds_frames PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)

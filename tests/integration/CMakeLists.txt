@@ -22,3 +22,21 @@ add_dependencies(granflow_dds_tests dds_frame_source)
 set_target_properties(granflow_dds_tests PROPERTIES
   CROSSCOMPILING_EMULATOR ${CMAKE_SOURCE_DIR}/deploy/netns-launch)
 gtest_discover_tests(granflow_dds_tests DISCOVERY_MODE PRE_TEST PROPERTIES TIMEOUT 120 LABELS "integration;dds")
+
+# granflowd with an in-test client (daemon_client.hh): commands, late joiners,
+# units, failure; and, serially (they time things), pacing, signals, idle CPU
+# and stale shared memory. Each in a private network namespace.
+foreach(suite commands timing)
+  add_executable(granflow_daemon_${suite}_tests daemon_${suite}_test.cc)
+  target_compile_definitions(granflow_daemon_${suite}_tests PRIVATE
+    GRANFLOWD_BIN="$<TARGET_FILE:granflowd>"
+    GRANFLOW_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  target_link_libraries(granflow_daemon_${suite}_tests PRIVATE granflow_dds granflow_test_support GTest::gtest_main)
+  add_dependencies(granflow_daemon_${suite}_tests granflowd)
+  set_target_properties(granflow_daemon_${suite}_tests PROPERTIES
+    CROSSCOMPILING_EMULATOR ${CMAKE_SOURCE_DIR}/deploy/netns-launch)
+endforeach()
+gtest_discover_tests(granflow_daemon_commands_tests DISCOVERY_MODE PRE_TEST
+  PROPERTIES TIMEOUT 120 LABELS "integration;dds")
+gtest_discover_tests(granflow_daemon_timing_tests DISCOVERY_MODE PRE_TEST
+  PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE LABELS "integration;dds")

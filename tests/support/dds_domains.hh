@@ -8,4 +8,15 @@ namespace granflow::test::dds_domain {
 inline constexpr int transport_frames = 101;
 inline constexpr int transport_profiles = 102;
 
+// granflowd (tests/integration/daemon_*_test.cc, tests/bench/bench_dds_frames.cc)
+inline constexpr int daemon_commands = 110;
+inline constexpr int daemon_late_joiner = 111;
+inline constexpr int daemon_units = 112;
+inline constexpr int daemon_failure = 113;
+inline constexpr int daemon_pacing = 114;
+inline constexpr int daemon_signals = 115;
+inline constexpr int daemon_idle = 116;
+inline constexpr int daemon_shm = 117;
+inline constexpr int bench_frames = 130;
+
 }  // namespace granflow::test::dds_domain

@@ -11,9 +11,11 @@ add_executable(granflow_unit_tests
   packing_file_test.cc
   packing_cache_test.cc
   dem_reference_test.cc
-  dem_comparison_test.cc)
+  dem_comparison_test.cc
+  field_frame_builder_test.cc
+  command_validation_test.cc)
 target_compile_definitions(granflow_unit_tests PRIVATE
   GRANFLOW_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
   PYTHON3="${Python3_EXECUTABLE}")
-target_link_libraries(granflow_unit_tests PRIVATE granflow_cli granflow_io granflow_test_support GTest::gtest_main)
+target_link_libraries(granflow_unit_tests PRIVATE granflow_cli granflow_dds granflow_io granflow_test_support GTest::gtest_main)
 gtest_discover_tests(granflow_unit_tests DISCOVERY_MODE PRE_TEST PROPERTIES TIMEOUT 60 LABELS unit)

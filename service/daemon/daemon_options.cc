@@ -1,0 +1,60 @@
+#include "daemon/daemon_options.hh"
+
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "cli/logging.hh"
+#include "model/errors.hh"
+
+namespace granflow {
+
+void add_daemon_options(CLI::App& app, DaemonOptions& o) {
+  app.add_option("--scene", o.scene, "Scene file (TOML, see docs/scene.md)")->required()->check(CLI::ExistingFile);
+  app.add_option("--set", o.sets, "Override a scene key, e.g. --set orifice.open=false (repeatable)")
+      ->type_name("SECTION.KEY=VALUE")
+      ->allow_extra_args(false);
+  app.add_option("--unit", o.unit, "Name of this silo in the topic names rt/granflow/<unit>/...")
+      ->capture_default_str();
+  app.add_option("--domain", o.domain, "DDS domain id (0..232)")->capture_default_str();
+  app.add_option("--pace", o.pace,
+                 "realtime (1 tau = sqrt(D / 9.81) s), max (as fast as possible) or a factor of real time")
+      ->capture_default_str()
+      ->type_name("realtime|max|FACTOR");
+  app.add_option("--bead-diameter", o.bead_diameter, "Bead diameter D, metres (sets the real-time clock)")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  app.add_option("--fields-hz", o.fields_hz, "FieldFrames per wall second while a reader is matched")
+      ->capture_default_str()
+      ->check(CLI::Range(0.01, 1000.0));
+  app.add_option("--status-hz", o.status_hz, "Status and BoundaryState samples per wall second")
+      ->capture_default_str()
+      ->check(CLI::Range(0.01, 1000.0));
+  app.add_option("--dds-config", o.dds_config, "DDS transports (TOML [dds] table, docs/dds.md); default: this host only")
+      ->type_name("FILE.toml")
+      ->check(CLI::ExistingFile);
+  app.add_option("--duration", o.duration, "Stop after this sim time, tau (default: run until SIGINT/SIGTERM)")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--log-level", o.log_level, "Log level of all subsystems")
+      ->capture_default_str()
+      ->check(CLI::IsMember(log_level_names()));
+}
+
+double pace_factor(const std::string& pace) {
+  if (pace == "realtime") return 1.0;
+  if (pace == "max") return 0.0;
+  size_t used = 0;
+  double factor = NAN;
+  try {
+    factor = std::stod(pace, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used != pace.size() || !std::isfinite(factor) || factor <= 0)
+    throw UsageError(fmt::format("--pace '{}': expected realtime, max or a positive factor of real time", pace));
+  return factor;
+}
+
+double seconds_per_tau(double bead_diameter) { return std::sqrt(bead_diameter / 9.81); }
+
+}  // namespace granflow

@@ -1,0 +1,36 @@
+// DaemonOptions: granflowd's command line (CLI11), and the pace it asks for.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+namespace granflow {
+
+struct DaemonOptions {
+  std::string scene;                ///< scene TOML file
+  std::vector<std::string> sets;    ///< --set SECTION.KEY=VALUE overrides
+  std::string unit = "silo";        ///< the silo's name in the topic names
+  int domain = 0;                   ///< DDS domain id
+  std::string pace = "realtime";    ///< realtime | max | FACTOR
+  double bead_diameter = 1e-3;      ///< m: maps tau to seconds, tau = sqrt(D / 9.81) s
+  double fields_hz = 10;            ///< FieldFrames per wall second (while a reader is matched)
+  double status_hz = 1;             ///< Status (and BoundaryState) per wall second
+  std::string dds_config;           ///< TOML file with a [dds] table (docs/dds.md); "" = loopback only
+  std::optional<double> duration;   ///< stop after this sim time, tau (scripted runs)
+  std::string log_level = "info";
+};
+
+/// Adds the options to `app`, bound to `o`.
+void add_daemon_options(CLI::App& app, DaemonOptions& o);
+
+/// The requested real-time factor of `pace`: 1 for "realtime", 0 for "max"
+/// (as fast as possible), FACTOR (> 0, finite) otherwise. Throws UsageError.
+double pace_factor(const std::string& pace);
+
+/// Wall seconds per tau for beads of `diameter` metres: sqrt(D / 9.81).
+double seconds_per_tau(double bead_diameter);
+
+}  // namespace granflow
