@@ -13,6 +13,7 @@
 //   deploy/netns-launch build/tests/bench_dds_frames daemon --scene config/silo_seed.toml --pace max --seconds 60
 //   deploy/netns-launch build/tests/bench_dds_frames daemon --scene config/silo_seed.toml \
 //       --set orifice.open=false --seconds 30 --idle
+//   deploy/netns-launch build/tests/bench_dds_frames status --unit silo --seconds 10   (a daemon started elsewhere)
 #include <signal.h>
 #include <unistd.h>
 
@@ -160,13 +161,15 @@ int daemon(const std::string& granflowd, const std::string& scene, const std::ve
       if (!started && ready) {
         started = true, first = status, cpu0 = child.cpu_seconds(), t0 = Clock::now();
       } else if (started && seconds_since(t0) >= seconds) {
-        const double cpu = (child.cpu_seconds() - cpu0) / seconds_since(t0);
+        const double cpu_seconds = child.cpu_seconds() - cpu0;
+        const double cpu = cpu_seconds / seconds_since(t0);
         const double wall = status.wall_time() - first.wall_time();
+        const double tau = status.sim_time() - first.sim_time();
+        // tau per CPU second: what the model costs, whatever share of the (shared) machine it got.
         std::printf("granflowd %s --pace %s over %.1f s: %.4g tau/s, real-time factor %.4f (1 mm beads), CPU %.4f "
-                    "cores, %s\n",
-                    scene.c_str(), pace.c_str(), wall, (status.sim_time() - first.sim_time()) / wall,
-                    (status.sim_time() - first.sim_time()) / wall * std::sqrt(1e-3 / 9.81), cpu,
-                    status.health().c_str());
+                    "cores (%.4g tau per CPU second), %s\n",
+                    scene.c_str(), pace.c_str(), wall, tau / wall, tau / wall * std::sqrt(1e-3 / 9.81), cpu,
+                    cpu_seconds > 0 ? tau / cpu_seconds : 0.0, status.health().c_str());
         child.signal(SIGTERM);
         child.wait_for(10);
         return 0;
@@ -175,6 +178,28 @@ int daemon(const std::string& granflowd, const std::string& scene, const std::ve
   }
   std::fprintf(stderr, "granflowd stopped or never got there:\n%s\n", child.err().c_str());
   return 1;
+}
+
+/// Prints the Status of `unit` on `domain` for `seconds` (a daemon started elsewhere).
+int status(const std::string& unit, int domain, double seconds) {
+  granflow::dds::Participant participant(domain, "bench_status", granflow::dds::TransportConfig{});
+  fdds::DataReader* reader = participant.create_reader(unit, granflow::dds::TopicKind::status);
+  granflow::Status s;
+  fdds::SampleInfo info;
+  long samples = 0;
+  const auto start = Clock::now();
+  while (seconds_since(start) < seconds) {
+    if (!reader->wait_for_unread_message(eprosima::fastrtps::Duration_t(0, 200'000'000))) continue;
+    while (reader->take_next_sample(&s, &info) == ReturnCode_t::RETCODE_OK) {
+      if (!info.valid_data) continue;
+      ++samples;
+      std::printf("  t = %8.3f tau  wall %7.2f s  rtf %.4f  %.4g tau/s  steps %llu  %s %s\n", s.sim_time(),
+                  s.wall_time(), s.real_time_factor(), s.tau_per_wall_second(),
+                  static_cast<unsigned long long>(s.continuum_steps()), s.health().c_str(), s.health_message().c_str());
+    }
+  }
+  std::printf("%ld Status samples of unit '%s' in %.1f s\n", samples, unit.c_str(), seconds);
+  return samples > 0 ? 0 : 1;
 }
 
 }  // namespace
@@ -201,7 +226,14 @@ int main(int argc, char** argv) {
   dm->add_option("--pace", pace)->capture_default_str();
   dm->add_option("--seconds", seconds, "Wall seconds to measure")->capture_default_str();
   dm->add_flag("--idle", idle, "Measure from the moment the daemon reports idle");
+  std::string unit = "silo";
+  int domain = 0;
+  CLI::App* st = app.add_subcommand("status", "Print the Status of a running granflowd");
+  st->add_option("--unit", unit)->capture_default_str();
+  st->add_option("--domain", domain)->capture_default_str();
+  st->add_option("--seconds", seconds, "How long to listen")->capture_default_str();
   CLI11_PARSE(app, argc, argv);
+  if (st->parsed()) return status(unit, domain, seconds);
   if (pub->parsed()) return publish(scene, count, hz);
   if (fr->parsed()) return frames(argv[0], scene);
   return daemon(GRANFLOWD_BIN, scene, sets, pace, seconds, idle);
