@@ -11,8 +11,8 @@
 // Both open DDS participants: run inside a private network namespace, e.g.
 //   deploy/netns-launch build/tests/bench_dds_frames frames
 //   deploy/netns-launch build/tests/bench_dds_frames daemon --scene config/silo_seed.toml --pace max --seconds 60
-//   deploy/netns-launch build/tests/bench_dds_frames daemon --scene config/silo_seed.toml \
-//       --set orifice.open=false --seconds 30 --idle
+//   deploy/netns-launch build/tests/bench_dds_frames daemon --scene config/silo_seed.toml
+//       --set orifice.open=false --seconds 30 --idle      (one line)
 //   deploy/netns-launch build/tests/bench_dds_frames status --unit silo --seconds 10   (a daemon started elsewhere)
 #include <signal.h>
 #include <unistd.h>
@@ -99,7 +99,7 @@ Received receive(const std::string& self, const std::string& scene, int count, d
       eprosima::fastrtps::Time_t now;
       eprosima::fastrtps::Time_t::now(now);
       const double sent = info.source_timestamp.seconds() + info.source_timestamp.nanosec() * 1e-9;
-      const double got = now.seconds() + now.nanosec() * 1e-9;
+      const double got = now.seconds + now.nanosec * 1e-9;
       r.latency_ms.push_back(1e3 * (got - sent));
       if (r.frames++ == 0) first = Clock::now();
       r.seconds = std::chrono::duration<double>(Clock::now() - first).count();
