@@ -72,9 +72,8 @@ int main(int argc, char** argv) {
     granflow::dds::validate(transport);
 
     const granflow::dds::ShmCleanup shm = granflow::dds::clean_stale_shared_memory();
-    if (shm.segments + shm.ports > 0)
-      granflow::logger("dds")->info("removed {} stale shared-memory segments and {} stale ports from /dev/shm",
-                                    shm.segments, shm.ports);
+    if (shm.segments > 0)
+      granflow::logger("dds")->info("removed {} stale shared-memory segments from /dev/shm", shm.segments);
 
     std::signal(SIGINT, on_signal);
     std::signal(SIGTERM, on_signal);

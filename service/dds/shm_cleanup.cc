@@ -16,10 +16,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-bool ends_with_lock_suffix(const std::string& name) {
-  return name.size() > 3 && (name.ends_with("_el") || name.ends_with("_sl"));
-}
-
 /// fastrtps_ followed by exactly 16 lowercase letters or digits (a segment id).
 bool is_segment_name(const std::string& base) {
   const std::string prefix = "fastrtps_";
@@ -27,15 +23,6 @@ bool is_segment_name(const std::string& base) {
   for (size_t i = prefix.size(); i < base.size(); ++i)
     if (!(std::isdigit(static_cast<unsigned char>(base[i])) || std::islower(static_cast<unsigned char>(base[i]))))
       return false;
-  return true;
-}
-
-/// fastrtps_port followed by 1..5 digits.
-bool is_port_name(const std::string& base) {
-  const std::string prefix = "fastrtps_port";
-  if (!base.starts_with(prefix) || base.size() <= prefix.size() || base.size() > prefix.size() + 5) return false;
-  for (size_t i = prefix.size(); i < base.size(); ++i)
-    if (!std::isdigit(static_cast<unsigned char>(base[i]))) return false;
   return true;
 }
 
@@ -67,34 +54,20 @@ ShmCleanup clean_stale_shared_memory(const std::string& dir, double min_age_seco
   std::vector<fs::path> locks;
   for (const auto& entry : it) {
     const std::string name = entry.path().filename().string();
-    if (!ends_with_lock_suffix(name)) continue;
+    if (name.size() <= 3) continue;
     const std::string base = name.substr(0, name.size() - 3);
-    if (is_segment_name(base) || is_port_name(base)) locks.push_back(entry.path());
+    if (name.ends_with("_el") && is_segment_name(base)) locks.push_back(entry.path());
   }
   for (const fs::path& lock : locks) {
     const std::string name = lock.filename().string();
     const std::string base = name.substr(0, name.size() - 3);
-    const fs::path d = lock.parent_path();
-    // A port may have both an exclusive and a shared lock file: stale only if neither is held.
-    bool live = false;
-    for (const char* suffix : {"_el", "_sl"}) {
-      const fs::path l = d / (base + suffix);
-      if (fs::exists(l, ec) && (!old_enough(l, min_age_seconds) || is_held(l))) live = true;
-    }
-    if (live) {
+    if (!old_enough(lock, min_age_seconds) || is_held(lock)) {
       ++result.in_use;
       continue;
     }
-    if (!fs::exists(lock, ec)) continue;  // removed with its other lock file just now
-    fs::remove(d / base, ec);
-    fs::remove(d / (base + "_el"), ec);
-    fs::remove(d / (base + "_sl"), ec);
-    if (is_port_name(base)) {
-      fs::remove(d / ("sem." + base + "_mutex"), ec);
-      ++result.ports;
-    } else {
-      ++result.segments;
-    }
+    fs::remove(lock.parent_path() / base, ec);
+    fs::remove(lock, ec);
+    ++result.segments;
   }
   return result;
 }

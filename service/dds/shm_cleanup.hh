@@ -1,9 +1,11 @@
-// Stale Fast DDS shared-memory files: a process killed without closing its
+// Stale Fast DDS shared-memory segments: a process killed without closing its
 // participant leaves its segment (/dev/shm/fastrtps_<16 id chars>, up to the
-// segment size) and port files (fastrtps_port<N>, sem.fastrtps_port<N>_mutex)
-// behind. Fast DDS 2.9 pairs each with a lock file (<name>_el, <name>_sl)
+// segment size) behind. Fast DDS 2.9 pairs each with a lock file <name>_el
 // that the owner holds with flock() while it lives, so a lock file nobody
-// holds marks a stale set. The same rule as Fast DDS's `fastdds shm clean`.
+// holds marks a stale segment: the rule of Fast DDS's `fastdds shm clean`.
+// Port files (fastrtps_port<N>) are left alone: their names are reused by
+// every new participant of a domain (a stale-looking port may be reopened
+// this instant), and Fast DDS checks and regenerates zombie ports itself.
 #pragma once
 
 #include <string>
@@ -12,11 +14,10 @@ namespace granflow::dds {
 
 struct ShmCleanup {
   int segments = 0;  ///< stale segments removed (segment + lock file)
-  int ports = 0;     ///< stale ports removed (port, lock and mutex files)
-  int in_use = 0;    ///< lock files held by a live process (left alone)
+  int in_use = 0;    ///< segments held by a live process, or too new to judge (left alone)
 };
 
-/// Removes the stale sets in `dir` whose lock file is older than
+/// Removes the stale segments in `dir` whose lock file is older than
 /// `min_age_seconds` (a participant starting this instant creates its lock
 /// file just before it locks it: the age keeps us off it). Never throws.
 ShmCleanup clean_stale_shared_memory(const std::string& dir = "/dev/shm", double min_age_seconds = 2.0);

@@ -3,8 +3,6 @@
 // on a command), and stale shared memory of a killed daemon removed at the
 // next start. Serial (RUN_SERIAL), wide tolerances: the machine is shared.
 // Real processes in a private network namespace (deploy/netns-launch).
-#include <fcntl.h>
-#include <sys/file.h>
 #include <unistd.h>
 
 #include <gtest/gtest.h>
@@ -137,45 +135,36 @@ namespace {
 
 namespace fs = std::filesystem;
 
-/// Fast DDS segment files in /dev/shm (fastrtps_ + 16 id characters, no suffix).
-std::set<std::string> segment_files() {
+/// The Fast DDS segments `pid` owns: it holds their lock files /dev/shm/fastrtps_<16 chars>_el open (flock).
+std::set<std::string> owned_segments(pid_t pid) {
   std::set<std::string> out;
   std::error_code ec;
-  for (const auto& e : fs::directory_iterator("/dev/shm", ec)) {
-    const std::string n = e.path().filename().string();
-    if (n.starts_with("fastrtps_") && n.size() == 9 + 16 && n.find("port") == std::string::npos) out.insert(n);
+  for (const auto& e : fs::directory_iterator("/proc/" + std::to_string(pid) + "/fd", ec)) {
+    const std::string target = fs::read_symlink(e.path(), ec).string();
+    const std::string prefix = "/dev/shm/fastrtps_";
+    if (target.starts_with(prefix) && target.ends_with("_el") && target.size() == prefix.size() + 16 + 3 &&
+        target.find("port") == std::string::npos)
+      out.insert(target.substr(9, target.size() - 9 - 3));  // fastrtps_<id>
   }
   return out;
-}
-
-/// Whether a live process holds the segment's lock file.
-bool lock_held(const std::string& segment) {
-  const int fd = open(("/dev/shm/" + segment + "_el").c_str(), O_RDONLY);
-  if (fd < 0) return false;
-  const bool held = flock(fd, LOCK_EX | LOCK_NB) != 0;
-  if (!held) flock(fd, LOCK_UN);
-  close(fd);
-  return held;
 }
 
 }  // namespace
 
 TEST(DaemonTiming, StaleSharedMemoryOfAKilledDaemonIsRemovedAtStart) {
   const int domain = granflow::test::dds_domain::daemon_shm;
-  const std::set<std::string> before = segment_files();
   std::set<std::string> stale;
   {
     auto killed = start_daemon(domain, "silo", "config/tests/column_small.toml");
     DaemonClient client(domain, "silo");
     ASSERT_TRUE(client.wait_for_daemon()) << killed->err();
+    stale = owned_segments(killed->pid());
     killed->signal(SIGKILL);
     ASSERT_EQ(killed->wait_for(5), 128 + SIGKILL);
-    for (const std::string& s : segment_files())
-      if (!before.count(s) && !lock_held(s)) stale.insert(s);
-  }  // the client's own segment goes away with it (closed cleanly)
-  ASSERT_FALSE(stale.empty()) << "a SIGKILLed daemon should leave its segment behind";
+  }
+  ASSERT_FALSE(stale.empty()) << "the daemon should own a shared-memory segment";
   std::this_thread::sleep_for(std::chrono::milliseconds(2500));  // older than the cleanup's age guard
-  for (const std::string& s : stale) ASSERT_TRUE(fs::exists("/dev/shm/" + s)) << s;
+  for (const std::string& s : stale) ASSERT_TRUE(fs::exists("/dev/shm/" + s)) << s << ": a SIGKILLed daemon leaves it";
 
   auto next = start_daemon(domain, "silo", "config/tests/column_small.toml");
   DaemonClient client(domain, "silo");
