@@ -5,6 +5,8 @@
 #include <exception>
 #include <thread>
 
+#include <unistd.h>
+
 #include <fmt/format.h>
 
 #include "cli/logging.hh"
@@ -335,7 +337,8 @@ void Daemon::offer_frames() {
 
 void Daemon::run(const std::atomic<bool>& stop) {
   auto log = logger("daemon");
-  log->info("serving unit '{}': pace {}{}, fields {:g} Hz, status {:g} Hz{}", options_.unit, options_.pace,
+  log->info("serving unit '{}' (pid {}): pace {}{}, fields {:g} Hz, status {:g} Hz{}", options_.unit, getpid(),
+            options_.pace,
             pacer_.unpaced() ? "" : fmt::format(" ({:.4g} tau per s)", pacer_.tau_per_wall_second()),
             options_.fields_hz, options_.status_hz,
             options_.duration ? fmt::format(", until t = {:g} tau", *options_.duration) : "");

@@ -1,9 +1,10 @@
 // bench_dds_frames: granflowd's DDS figures on demand (issue 5, benchmarks).
 //
 //   frames   FieldFrames of the seed silo grid (config/silo_seed.toml, real
-//            fields of its continuum) from a child process to this one:
-//            latency p50/p99 at the daemon's 10 Hz (source timestamp to
-//            take, same host clock) and frames per second flat out.
+//            fields of its continuum; --scene for another grid) from a child
+//            process to this one: latency p50/p99 at the daemon's 10 Hz
+//            (source timestamp to take, same host clock) and frames per
+//            second flat out (each acknowledged before the next is written).
 //   daemon   granflowd on a scene for some wall seconds: real-time factor and
 //            tau per second from its Status, its CPU use (and at rest: the
 //            CPU of the idle daemon).
@@ -45,8 +46,9 @@ const int kDomain = granflow::test::dds_domain::bench_frames;
 double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
 /// The child: publishes the seed silo's FieldFrame `count` times at `hz` (0 = flat out).
-int publish(const std::string& scene_path, int count, double hz) {
-  granflow::Scene scene = granflow::load_scene(scene_path, {"discrete.enabled=false"});
+int publish(const std::string& scene_path, std::vector<std::string> sets, int count, double hz) {
+  sets.push_back("discrete.enabled=false");  // the grid and its fields; no packing needed
+  granflow::Scene scene = granflow::load_scene(scene_path, sets);
   granflow::RunModel model(scene);
   std::vector<double> velocity;
   granflow::FieldFrame frame;
@@ -67,6 +69,10 @@ int publish(const std::string& scene_path, int count, double hz) {
                                                           std::chrono::duration<double>(f / hz)));
     frame.step(static_cast<uint64_t>(f));
     if (!writer->write(&frame)) return 70;
+    // Flat out: the next frame once the reader has acknowledged this one (keep-last 1 would
+    // otherwise replace unsent frames, and the rate would say nothing).
+    if (hz == 0 && writer->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(5, 0)) != ReturnCode_t::RETCODE_OK)
+      return 70;
   }
   writer->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(10, 0));
   return 0;
@@ -79,11 +85,14 @@ struct Received {
   size_t bytes = 0;
 };
 
-Received receive(const std::string& self, const std::string& scene, int count, double hz) {
+Received receive(const std::string& self, const std::string& scene, const std::vector<std::string>& sets, int count,
+                 double hz) {
   granflow::dds::Participant participant(kDomain, "bench_subscriber", granflow::dds::TransportConfig{});
   fdds::DataReader* reader = participant.create_reader("bench", granflow::dds::TopicKind::fields);
-  granflow::test::ChildProcess child(
-      {self, "publish", "--scene", scene, "--count", std::to_string(count), "--hz", std::to_string(hz)});
+  std::vector<std::string> argv{self, "publish", "--scene", scene, "--count", std::to_string(count), "--hz",
+                                std::to_string(hz)};
+  for (const auto& s : sets) argv.insert(argv.end(), {"--set", s});
+  granflow::test::ChildProcess child(argv);
   Received r;
   granflow::FieldFrame frame;
   fdds::SampleInfo info;
@@ -119,13 +128,13 @@ double percentile(std::vector<double> v, double p) {
   return v[std::min(v.size() - 1, static_cast<size_t>(p * (v.size() - 1) + 0.5))];
 }
 
-int frames(const std::string& self, const std::string& scene) {
-  const Received paced = receive(self, scene, 100, 10.0);
+int frames(const std::string& self, const std::string& scene, const std::vector<std::string>& sets) {
+  const Received paced = receive(self, scene, sets, 100, 10.0);
   std::printf("frames at 10 Hz: %ld of 100 received, %.3g MB each; latency p50 %.3f ms, p99 %.3f ms, max %.3f ms\n",
               paced.frames, paced.bytes / 1e6, percentile(paced.latency_ms, 0.5), percentile(paced.latency_ms, 0.99),
               percentile(paced.latency_ms, 1.0));
-  const Received flat = receive(self, scene, 500, 0.0);
-  std::printf("frames flat out: %ld of 500 sent received (reliable keep-last 1), %.1f frames/s (%.0f MB/s); latency "
+  const Received flat = receive(self, scene, sets, 500, 0.0);
+  std::printf("frames flat out (each acknowledged before the next): %ld of 500 received, %.1f frames/s (%.0f MB/s); latency "
               "p50 %.3f ms, p99 %.3f ms\n",
               flat.frames, flat.seconds > 0 ? (flat.frames - 1) / flat.seconds : 0.0,
               flat.seconds > 0 ? (flat.frames - 1) * flat.bytes / flat.seconds / 1e6 : 0.0,
@@ -210,16 +219,18 @@ int main(int argc, char** argv) {
   std::string scene = std::string(GRANFLOW_SOURCE_DIR) + "/config/silo_seed.toml";
   int count = 100;
   double hz = 10;
+  std::vector<std::string> sets;
   CLI::App* pub = app.add_subcommand("publish", "(internal) the publishing child");
   pub->add_option("--scene", scene);
   pub->add_option("--count", count);
   pub->add_option("--hz", hz);
+  pub->add_option("--set", sets);
   CLI::App* fr = app.add_subcommand("frames", "FieldFrames of the seed silo grid between two processes");
   fr->add_option("--scene", scene, "Scene whose grid the frames have")->capture_default_str();
+  fr->add_option("--set", sets, "Scene overrides (e.g. grid.y_layers=8 for a deeper grid)");
   std::string pace = "realtime";
   double seconds = 30;
   bool idle = false;
-  std::vector<std::string> sets;
   CLI::App* dm = app.add_subcommand("daemon", "granflowd's real-time factor and CPU on a scene");
   dm->add_option("--scene", scene)->capture_default_str();
   dm->add_option("--set", sets, "Scene overrides for granflowd");
@@ -234,7 +245,7 @@ int main(int argc, char** argv) {
   st->add_option("--seconds", seconds, "How long to listen")->capture_default_str();
   CLI11_PARSE(app, argc, argv);
   if (st->parsed()) return status(unit, domain, seconds);
-  if (pub->parsed()) return publish(scene, count, hz);
-  if (fr->parsed()) return frames(argv[0], scene);
+  if (pub->parsed()) return publish(scene, sets, count, hz);
+  if (fr->parsed()) return frames(argv[0], scene, sets);
   return daemon(GRANFLOWD_BIN, scene, sets, pace, seconds, idle);
 }
