@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <exception>
+#include <map>
 #include <thread>
 
 #include <unistd.h>
@@ -156,11 +157,17 @@ dds::CommandContext Daemon::command_context() const {
 void Daemon::handle_commands() {
   std::deque<granflow::BoundaryCommand> commands = inbox_.take();
   if (commands.empty()) return;
-  // In seq order per source (one writer's samples arrive in order already;
-  // this keeps it so when a source's commands arrive in one batch).
-  std::stable_sort(commands.begin(), commands.end(), [](const auto& a, const auto& b) {
-    return a.source() == b.source() && a.seq() < b.seq();
-  });
+  // In seq order per source: each source's commands are sorted by seq within
+  // the slots that source occupies in the batch (one writer's samples arrive
+  // in order already; this keeps it so whatever the transport does).
+  std::map<std::string, std::vector<size_t>> slots;
+  for (size_t i = 0; i < commands.size(); ++i) slots[commands[i].source()].push_back(i);
+  for (const auto& [source, where] : slots) {
+    std::vector<granflow::BoundaryCommand> own;
+    for (size_t i : where) own.push_back(commands[i]);
+    std::stable_sort(own.begin(), own.end(), [](const auto& a, const auto& b) { return a.seq() < b.seq(); });
+    for (size_t k = 0; k < where.size(); ++k) commands[where[k]] = own[k];
+  }
   bool reset = false;
   for (const auto& command : commands) {
     apply(command);
@@ -195,8 +202,15 @@ void Daemon::apply(const granflow::BoundaryCommand& c) {
     case granflow::RESUME: paused_ = false; break;
     case granflow::RESET:
       log->info("reset: restarting the scene from its initial packing");
-      build_model();
       paused_ = false;
+      try {
+        build_model();
+      } catch (const std::exception& e) {
+        failure_ = fmt::format("reset failed: {}", e.what());
+        log->error("{}", failure_);
+        acknowledge(c, false, failure_);
+        return;
+      }
       break;
   }
   // Any accepted command wakes an idle model; the pace restarts from now.

@@ -1,6 +1,6 @@
 // The QoS of each topic (DESIGN.md §4 table). Readers and writers of a topic
 // use matching settings; every endpoint preallocates with reallocation, since
-// the frame types have unbounded sequences (a seed-silo frame is ~1.5 MB).
+// the frame types have unbounded sequences (a seed-silo frame is 74 kB; 1.5 MB with 20 y layers).
 #pragma once
 
 #include <fastdds/dds/publisher/qos/DataWriterQos.hpp>

@@ -20,7 +20,7 @@ struct TransportConfig {
   /// Participant ids probed on each discovery peer: the most participants
   /// (daemons, granctl, dashboards) one host runs on a domain.
   std::uint32_t participant_slots = 32;
-  /// Shared-memory segment per participant, bytes (a seed-silo FieldFrame is ~1.5 MB).
+  /// Shared-memory segment per participant, bytes (a seed-silo FieldFrame is 74 kB; 1.5 MB with 20 y layers).
   std::uint32_t shm_segment_bytes = 64u << 20;
   /// Whether to use shared memory at all (same-host peers).
   bool shared_memory = true;

@@ -175,7 +175,9 @@ TEST(DaemonCommands, LateJoinerGetsLastStateAndStatusThenFrames) {
     EXPECT_EQ(f.stress().size(), 6 * cells);
     EXPECT_EQ(f.surface().size(), cells);
     EXPECT_EQ(f.h(), 30.0 / f.nx());  // silo_small: 30 d wide
-    if (i > 0) EXPECT_GT(f.step(), frames[i - 1].step());
+    if (i > 0) {
+      EXPECT_GT(f.step(), frames[i - 1].step());
+    }
     // A pile under gravity: compressive vertical stress (tensile positive) at the bottom centre cell.
     const size_t bottom_centre = f.nx() / 4;  // k = 0, j = 0, left of the orifice
     EXPECT_LT(f.stress()[6 * bottom_centre + 2], 0.0f);

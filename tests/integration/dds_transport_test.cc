@@ -24,7 +24,7 @@ using granflow::dds::TransportConfig;
 TEST(DdsTransport, FieldFramesReachAnotherProcess) {
   const int domain = granflow::test::dds_domain::transport_frames;
   constexpr int frames = 10;
-  constexpr std::size_t cells = 34'000;  // ~1.5 MB per frame, the seed silo's size
+  constexpr std::size_t cells = 34'000;  // ~1.5 MB per frame: the seed silo with 20 y layers
   Participant participant(domain, "dds_transport_test", TransportConfig{});
   fdds::DataReader* reader = participant.create_reader("u1", TopicKind::fields);
 
