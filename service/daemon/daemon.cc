@@ -304,6 +304,8 @@ void Daemon::publish_status(Clock::time_point now) {
     p.seconds(seconds);
     status.phases().push_back(p);
   }
+  status.field_frames(static_cast<uint64_t>(fields_->written()));
+  status.field_frames_skipped(static_cast<uint64_t>(fields_->dropped()));
   if (!status_writer_->write(&status)) logger("dds")->error("Status not written");
   logger("daemon")->debug("status: t = {:.4g} tau, {:.3g} x real time, health {}", status.sim_time(),
                           status.real_time_factor(), status.health());

@@ -131,6 +131,18 @@ TEST(DaemonCommands, InvalidCommandsAreRejectedWithReasonsAndChangeNothing) {
   ASSERT_TRUE(closed);
   EXPECT_FALSE(closed->orifice_open());
 
+  // No FieldFrame is assembled while no reader is matched on fields; one is once a reader is there.
+  auto unread = client.wait_status(5, [](const auto& s) { return s.continuum_steps() > 0; });
+  ASSERT_TRUE(unread);
+  EXPECT_EQ(unread->field_frames(), 0u) << "frames published with no fields reader";
+  auto* fields = client.participant().create_reader("silo", granflow::dds::TopicKind::fields);
+  // wake the (possibly idle) column so there are new steps to send
+  ack = client.send(client.command(granflow::ORIFICE_OPEN));
+  ASSERT_TRUE(ack && ack->accepted());
+  ASSERT_TRUE(granflow::test::wait_sample<granflow::FieldFrame>(fields, 10, [](const auto&) { return true; }));
+  auto read = client.wait_status(5, [](const auto& s) { return s.field_frames() > 0; });
+  EXPECT_TRUE(read) << "Status counts the frames written";
+
   daemon->signal(SIGTERM);
   EXPECT_EQ(daemon->wait_for(10), 0) << daemon->err();
 }
