@@ -163,8 +163,16 @@ TEST(DaemonTiming, StaleSharedMemoryOfAKilledDaemonIsRemovedAtStart) {
     ASSERT_EQ(killed->wait_for(5), 128 + SIGKILL);
   }
   ASSERT_FALSE(stale.empty()) << "the daemon should own a shared-memory segment";
-  std::this_thread::sleep_for(std::chrono::milliseconds(2500));  // older than the cleanup's age guard
-  for (const std::string& s : stale) ASSERT_TRUE(fs::exists("/dev/shm/" + s)) << s << ": a SIGKILLed daemon leaves it";
+  // Until the lock files are older than the cleanup's 2 s age guard (their age counts from the daemon's start),
+  // not longer: any granflowd starting on this machine meanwhile would rightly remove them first.
+  for (const std::string& s : stale) {
+    std::error_code ec;
+    while (fs::file_time_type::clock::now() - fs::last_write_time("/dev/shm/" + s + "_el", ec) <
+           std::chrono::milliseconds(2100))
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    ASSERT_FALSE(ec) << s << "_el vanished";
+    ASSERT_TRUE(fs::exists("/dev/shm/" + s)) << s << ": a SIGKILLed daemon leaves it";
+  }
 
   auto next = start_daemon(domain, "silo", "config/tests/column_small.toml");
   DaemonClient client(domain, "silo");
