@@ -396,8 +396,10 @@ void Daemon::run(const std::atomic<bool>& stop) {
     if (mode() == Mode::running) {
       if (pacer_.unpaced() || pacer_.target(now) > model_->time()) {
         if (pacer_.backlog_seconds(model_->time(), now) > kMaxBacklogSeconds) {
-          log->warn("cannot keep pace {} at t = {:.4g} tau: dropping a backlog of {:.3g} s", options_.pace,
-                    model_->time(), pacer_.backlog_seconds(model_->time(), now));
+          // Warned once (then at debug level): Status says "lagging" for as long as it lasts.
+          log->log(backlogs_dropped_++ == 0 ? spdlog::level::warn : spdlog::level::debug,
+                   "cannot keep pace {} at t = {:.4g} tau: dropping a backlog of {:.3g} s (Status health: lagging)",
+                   options_.pace, model_->time(), pacer_.backlog_seconds(model_->time(), now));
           pacer_.restart(model_->time(), now);
           lagged_ = true;
         }

@@ -83,6 +83,7 @@ class Daemon {
   double status_sim_ = 0;                     ///< sim time at the last Status
   long status_discharged_ = 0;                ///< discharged count at the last Status
   bool lagged_ = false;                       ///< dropped a backlog since the last Status
+  long backlogs_dropped_ = 0;                 ///< backlogs dropped since the start
   bool interval_running_ = false;             ///< stepping (not paused/idle/failed) all since the last Status
   long last_frame_step_ = -1;                 ///< continuum step of the last FieldFrame offered
 

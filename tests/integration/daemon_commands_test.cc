@@ -3,8 +3,13 @@
 // reason and change nothing; valid ones are acked with the sim time they took
 // effect; a late joiner gets the last BoundaryState and Status
 // (transient-local) and FieldFrames from then on; two daemons of different
-// units share a domain without crosstalk. Real processes, private network
+// units share a domain without crosstalk; a numerical failure keeps the
+// service up until reset; a client killed mid-stream does no harm. Real processes, private network
 // namespace (deploy/netns-launch).
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -270,6 +275,44 @@ TEST(DaemonCommands, NumericalFailureKeepsServingAndResetRecovers) {
   ASSERT_TRUE(recovered) << daemon->err();
   EXPECT_LT(recovered->continuum_steps(), failed->continuum_steps());
   EXPECT_LT(recovered->sim_time(), failed->sim_time());
+  daemon->signal(SIGTERM);
+  EXPECT_EQ(daemon->wait_for(10), 0) << daemon->err();
+}
+
+TEST(DaemonCommands, AKilledClientDoesNotHarmTheDaemon) {
+  const int domain = granflow::test::dds_domain::daemon_killed_client;
+  auto daemon = start_daemon(domain, "silo", "config/tests/silo_small.toml", {"--pace", "0.1"});
+  // A client process that sends commands as fast as it gets acks, killed mid-stream. Forked before this
+  // process opens any participant (Fast DDS must not be inherited across fork).
+  const pid_t chatty = fork();
+  ASSERT_GE(chatty, 0);
+  if (chatty == 0) {
+    DaemonClient client(domain, "silo", "chatty");
+    if (!client.wait_for_daemon()) _exit(69);
+    for (;;) {
+      auto c = client.command(granflow::SET_PUSH_SPEED);  // silo_small has no plate: rejected, but answered
+      c.push_speed(0.01);
+      client.send(c, 5);
+    }
+  }
+  std::this_thread::sleep_for(std::chrono::seconds(4));
+  kill(chatty, SIGKILL);
+  int status = 0;
+  waitpid(chatty, &status, 0);
+  ASSERT_TRUE(WIFSIGNALED(status)) << "the chatty client exited by itself (" << status << ")";
+  ASSERT_TRUE(daemon->running()) << daemon->err();
+
+  DaemonClient client(domain, "silo");
+  ASSERT_TRUE(client.wait_for_daemon()) << daemon->err();
+  // (Once in eight runs on the loaded machine no Status came within 10 s of the match: 30 s allowed.)
+  auto first = client.wait_status(30);
+  ASSERT_TRUE(first) << daemon->err().substr(daemon->err().size() > 3000 ? daemon->err().size() - 3000 : 0);
+  auto later = client.wait_status(10, [&](const auto& s) { return s.sim_time() > first->sim_time(); });
+  ASSERT_TRUE(later) << "the daemon stopped stepping";
+  EXPECT_EQ(later->health(), "ok") << later->health_message();
+  auto ack = client.send(client.command(granflow::ORIFICE_CLOSE));
+  ASSERT_TRUE(ack && ack->accepted());
+  EXPECT_NE(daemon->err().find("from 'chatty'"), std::string::npos) << "the killed client's commands were answered";
   daemon->signal(SIGTERM);
   EXPECT_EQ(daemon->wait_for(10), 0) << daemon->err();
 }

@@ -17,6 +17,7 @@ inline constexpr int daemon_pacing = 114;
 inline constexpr int daemon_signals = 115;
 inline constexpr int daemon_idle = 116;
 inline constexpr int daemon_shm = 117;
+inline constexpr int daemon_killed_client = 118;
 inline constexpr int bench_frames = 130;
 
 }  // namespace granflow::test::dds_domain
