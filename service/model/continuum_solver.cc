@@ -247,7 +247,13 @@ void ContinuumSolver::update_velocity(bool frozen) {
 void ContinuumSolver::damp_hourglass() {
   const Grid& g = grid_;
   const double volume = g.cell_volume();
-  const double alpha = scene_.numerics.hourglass;
+  // numerics.hourglass is the fraction removed per reference step
+  // dt_ref = 0.5 h / c_p (the default CFL step at rest); a step dt removes
+  // 1 - (1 - hourglass)^(dt / dt_ref), so the damping per unit time, and with it
+  // the solution, does not depend on the step size.
+  const double spacing = g.ny > 1 ? std::min(g.h, g.hy) : g.h;
+  const double dt_ref = 0.5 * spacing / wave_speed_;
+  const double alpha = 1.0 - std::pow(1.0 - scene_.numerics.hourglass, state_.dt / dt_ref);
   if (alpha > 0) {
     std::vector<char> constrained(g.nodes(), 0);
     for (int k = 0; k <= g.nz; ++k)

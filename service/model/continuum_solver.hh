@@ -135,7 +135,7 @@ class ContinuumSolver {
   /// solid_fraction_ for the current plate height.
   void update_solid_fraction();
   void compute_node_mass();
-  /// Removes the fraction numerics.hourglass of each free node's velocity that
+  /// Removes a fraction (numerics.hourglass per 0.5 h / c_p of time) of each free node's velocity that
   /// departs from the linear field of its cells (mass-weighted): the spurious
   /// zero-strain modes of the Wilkins layout. Linear fields (rigid motion,
   /// uniform strain rate) are untouched; wall nodes are left to their constraint.

@@ -82,7 +82,7 @@ struct NumericsParams {
   /// from the solution (plastic yield can cap an unstable mode and hide it).
   bool check_dt_limit = true;
   int reinit_every = 20;        ///< level-set fast-marching reinitialisation interval, steps
-  double hourglass = 0.05;      ///< hourglass damping fraction per step (0..0.5)
+  double hourglass = 0.05;      ///< hourglass damping fraction per reference step 0.5 h / c_p (0..0.5)
   double relax_tolerance = 1e-4;  ///< initial equilibrium: |div sigma + rho g| / (rho g) in the bulk
   int relax_max_steps = 200000;   ///< give up on the initial equilibrium after this many steps
   double max_speed_factor = 1.0;  ///< |u| above this times c_p is reported as an instability
