@@ -64,6 +64,17 @@ ContinuumSolver::ContinuumSolver(const Scene& scene)
       solid_fraction_(grid_.cells(), 0.0) {
   if (moduli_.bulk <= 0 || moduli_.shear <= 0)
     throw ConfigError("material.bulk_modulus and material.shear_modulus must be > 0");
+  // The CFL step is at most cfl h / c_p: above the damped scheme's limit an
+  // elastic region (a pile at rest) grows its fastest mode, which plastic
+  // yield can cap and hide (docs/stability.md: the measured limits).
+  const double z = scene.numerics.elastic_damping, cfl_limit = std::sqrt(1 + z * z) - z;
+  if (scene.numerics.check_dt_limit && scene.numerics.cfl > cfl_limit) {
+    std::ostringstream msg;
+    msg << "numerics.cfl = " << scene.numerics.cfl << " exceeds the stability limit " << cfl_limit
+        << " = sqrt(1 + z^2) - z of the elastic step for numerics.elastic_damping z = " << z
+        << " (numerics.check_dt_limit = false to go past it, for stability studies)";
+    throw ConfigError(msg.str());
+  }
   phase_commands_ = timings_.phase("commands");
   phase_velocity_ = timings_.phase("velocity");
   phase_constraints_ = timings_.phase("constraints");
@@ -402,6 +413,12 @@ void ContinuumSolver::check_solution() const {
         << " x the wave speed c_p = " << wave_speed_ << " at " << node_name(g, n) << " (dt = " << state_.dt
         << ", stable below about " << g.h / wave_speed_
         << " = h / c_p; or a boundary, e.g. the plate, moves faster than the material can follow)";
+      // A pile too soft to carry its own weight elastically falls faster than its waves.
+      const double load = kSolidDensity * scene_.material.phi * scene_.physics.gravity * scene_.material.fill_height;
+      if (load > 0.1 * moduli_.bulk)
+        s << "; the material is too soft for its load: rho g H / K = " << load / moduli_.bulk
+          << " (material.bulk_modulus K = " << moduli_.bulk << ", rho g H = " << load
+          << "), an elastic strain the model cannot carry: K must be well above rho g H";
       throw NumericalError(where(s.str()));
     }
   }

@@ -186,18 +186,33 @@ void CoupledModel::recycle(size_t n) {
   const double d = particles_.diameter[n], r = 0.5 * d;
   const double x = r + next_uniform(recycle_state_) * (w.width - d);
   const double y = next_uniform(recycle_state_) * w.depth;
-  // Lowest height at (x, y) touching no particle: above every one whose
-  // horizontal distance (periodic in y) is under the contact distance.
+  // The continuum's free surface above (x, y): the zero of the level set in the
+  // highest cell of the column inside the material (the base if none is).
+  const Grid& g = continuum_.grid();
+  const int i = std::clamp(int(x / g.h), 0, g.nx - 1), j = std::clamp(int(y / g.hy), 0, g.ny - 1);
+  double surface = 0;
+  for (int k = g.nz - 1; k >= 0; --k) {
+    const double phi = continuum_.level_set()[g.cell(i, j, k)];
+    if (phi < 0) {
+      surface = g.cell_z(k) - phi;
+      break;
+    }
+  }
+  // Lowest height at (x, y) touching no particle of the pile: above every one
+  // whose horizontal distance (periodic in y) is under the contact distance,
+  // ignoring particles more than a diameter above the surface (left behind
+  // above the material, they would otherwise stack recycled particles into a
+  // column that grows out of the container).
   double z = r;
   for (size_t p = 0; p < particles_.size(); ++p) {
-    if (p == n) continue;
+    if (p == n || particles_.z[p] > surface + 1.0) continue;
     double ry = std::abs(particles_.y[p] - y);
     ry = std::min(ry, w.depth - ry);
     const double rx = particles_.x[p] - x, contact = 0.5 * (particles_.diameter[p] + d);
     const double rho2 = rx * rx + ry * ry;
     if (rho2 < contact * contact) z = std::max(z, particles_.z[p] + std::sqrt(contact * contact - rho2));
   }
-  particles_.x[n] = x, particles_.y[n] = y, particles_.z[n] = z + 1e-3;
+  particles_.x[n] = x, particles_.y[n] = y, particles_.z[n] = std::min(z + 1e-3, scene_.container.height - r);
   particles_.id[n] = next_id_++;
 }
 
