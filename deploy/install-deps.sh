@@ -11,6 +11,7 @@ packages=(
   libspdlog-dev libfmt-dev
   libtomlplusplus-dev libcli11-dev
   libgtest-dev googletest libbenchmark-dev
+  libcairo2-dev fonts-dejavu-core
   python3
   libfastrtps-dev libfastcdr-dev fastddsgen default-jre-headless
   iproute2 util-linux

@@ -7,10 +7,16 @@ add_library(granflow_cli STATIC
   run_model.cc
   run_command.cc
   scene_command.cc
-  compare_command.cc)
+  compare_command.cc
+  plot_fields.cc
+  plot_render.cc
+  plot_command.cc)
 target_include_directories(granflow_cli PUBLIC ${CMAKE_SOURCE_DIR}/service)
 target_compile_definitions(granflow_cli PRIVATE GRANFLOW_VERSION="${PROJECT_VERSION}")
-target_link_libraries(granflow_cli PUBLIC granflow_io granflow_model spdlog::spdlog CLI11::CLI11 fmt::fmt)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
+target_link_libraries(granflow_cli PUBLIC granflow_io granflow_model spdlog::spdlog CLI11::CLI11 fmt::fmt
+  PRIVATE PkgConfig::CAIRO)
 
 add_executable(granflow main.cc)
 target_compile_definitions(granflow PRIVATE GRANFLOW_VERSION="${PROJECT_VERSION}")

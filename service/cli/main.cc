@@ -1,7 +1,8 @@
 // granflow: headless batch runs of the granular-flow model.
 //
 // Subcommands: run (a headless batch run), scene (validate and print a scene),
-// compare (a session against a DEM reference, docs/compare.md).
+// compare (a session against a DEM reference, docs/compare.md), plot (a frame's
+// field as a PNG, docs/cli.md).
 //
 // Example run (the drainage seed scene for 20 tau, a narrower orifice, recorded):
 //   build/bin/granflow run config/silo_seed.toml --duration 20 --set orifice.width=6.5
@@ -23,6 +24,7 @@
 
 #include "cli/compare_command.hh"
 #include "cli/logging.hh"
+#include "cli/plot_command.hh"
 #include "cli/run_command.hh"
 #include "cli/scene_command.hh"
 #include "model/errors.hh"
@@ -60,6 +62,8 @@ int main(int argc, char** argv) {
   CLI::App* scene_cmd = granflow::add_scene_command(app, scene);
   granflow::CompareOptions compare;
   CLI::App* compare_cmd = granflow::add_compare_command(app, compare);
+  granflow::PlotOptions plot;
+  CLI::App* plot_cmd = granflow::add_plot_command(app, plot);
 
   try {
     app.parse(argc, argv);
@@ -72,6 +76,7 @@ int main(int argc, char** argv) {
     if (run_cmd->parsed()) return granflow::run_command(run);
     if (scene_cmd->parsed()) return granflow::scene_command(scene);
     if (compare_cmd->parsed()) return granflow::compare_command(compare);
+    if (plot_cmd->parsed()) return granflow::plot_command(plot);
     return 64;
   } catch (const granflow::Interrupted& e) {
     report(e);

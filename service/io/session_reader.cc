@@ -36,7 +36,7 @@ std::vector<double> read_series(const H5::DataSet& ds, size_t n) {
 
 struct SessionReader::Impl {
   H5::H5File file;
-  H5::DataSet phi, velocity, stress;
+  H5::DataSet phi, velocity, stress, surface;
 };
 
 SessionReader::SessionReader(const std::string& path) : impl_(std::make_unique<Impl>()), path_(path) {
@@ -76,6 +76,7 @@ SessionReader::SessionReader(const std::string& path) : impl_(std::make_unique<I
     impl_->phi = impl_->file.openDataSet("/frames/phi");
     impl_->velocity = impl_->file.openDataSet("/frames/velocity");
     impl_->stress = impl_->file.openDataSet("/frames/stress");
+    impl_->surface = impl_->file.openDataSet("/frames/surface");
     if (impl_->file.nameExists("/frames/discharged"))
       discharged_ = read_series(impl_->file.openDataSet("/frames/discharged"), n);
     return 0;
@@ -108,6 +109,7 @@ SessionFrame SessionReader::frame(size_t index) const {
     read(impl_->phi, f.phi, 0);
     read(impl_->velocity, f.velocity, 3);
     read(impl_->stress, f.stress, 6);
+    read(impl_->surface, f.surface, 0);
     return 0;
   });
   return f;
