@@ -2,6 +2,7 @@
 #   unit/         fast tests of single parts (scene files, session writer, CLI pieces)
 #   integration/  the real build/bin/granflow run as a child process
 #   physics/      verification of the continuum model (built when present)
+#   stress/       long stability runs, built but run on demand (docs/stability.md)
 include(GoogleTest)
 
 add_subdirectory(support)
@@ -10,6 +11,7 @@ add_subdirectory(integration)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/physics/CMakeLists.txt)
   add_subdirectory(physics)
 endif()
+add_subdirectory(stress)
 if(GRANFLOW_BUILD_BENCH)
   add_subdirectory(bench)
 endif()

@@ -1,12 +1,16 @@
 # Integration tests: the real granflow binary as a child process.
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 
-add_executable(granflow_integration_tests cli_test.cc coupled_run_test.cc compare_test.cc)
+add_executable(granflow_integration_tests cli_test.cc coupled_run_test.cc compare_test.cc plot_test.cc
+  hostile_inputs_test.cc)
 target_compile_definitions(granflow_integration_tests PRIVATE
   GRANFLOW_BIN="$<TARGET_FILE:granflow>"
   GRANFLOW_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
   PYTHON3="${Python3_EXECUTABLE}")
-target_link_libraries(granflow_integration_tests PRIVATE granflow_io granflow_test_support GTest::gtest_main)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
+target_link_libraries(granflow_integration_tests PRIVATE granflow_io granflow_test_support GTest::gtest_main
+  PkgConfig::CAIRO)
 add_dependencies(granflow_integration_tests granflow)
 gtest_discover_tests(granflow_integration_tests DISCOVERY_MODE PRE_TEST PROPERTIES TIMEOUT 120 LABELS integration)
 

@@ -10,6 +10,7 @@
 
 #include "model/coupled_model.hh"
 #include "model/packing_generator.hh"
+#include "random_boundary_run.hh"
 #include "scenes.hh"
 
 namespace granflow {
@@ -70,6 +71,22 @@ TEST(RandomCommands, InvariantsHoldUnderACommandSequence) {
               model.max_overlap());
   EXPECT_GT(commands, 10);
   EXPECT_GT(model.discharged(), 0);
+}
+
+TEST(RandomCommands, FiftyThousandStepsOfBoundaryChangesStayBounded) {
+  // The short version of the stability suite's long run (tests/stress runs 1e6
+  // steps): orifice toggles, plate speed steps, reversals, stops and jumps,
+  // with recycling; every check of random_boundary_run.hh after every step.
+  const test::RandomRunReport r = test::random_boundary_run(50000, 2026);
+  std::printf("%s\n", test::describe(r).c_str());
+  EXPECT_EQ(r.failure, "");
+  EXPECT_EQ(r.steps, 50000);
+  EXPECT_GT(r.orifice_toggles, 5);
+  EXPECT_GT(r.jumps, 2);
+  EXPECT_LT(r.min_speed_cmd, 0.0);
+  EXPECT_GT(r.max_speed_cmd, 0.0);
+  EXPECT_GT(r.discharged, 0);
+  EXPECT_GT(r.max_plate, 1.0);
 }
 
 }  // namespace
