@@ -264,7 +264,7 @@ std::pair<double, double> colour_range(const std::vector<PlotPanel>& panels, con
   if (!std::isfinite(lo)) lo = 0, hi = 1;
   if (layout.min) lo = *layout.min;
   if (layout.max) hi = *layout.max;
-  return {lo, hi};
+  return {lo + 0.0, hi + 0.0};  // + 0.0: no "-0" in labels
 }
 
 void render_plot(const std::vector<PlotPanel>& panels, PlotField field, const PlotLayout& layout,
