@@ -112,6 +112,9 @@ std::vector<SceneKey> make_keys() {
       key("orifice", "open", "",
           "slot open at t = 0",
           +[](Scene& s) { return &s.orifice.open; }),
+      key("orifice", "beverloo_k", "d",
+          "Beverloo's k: the free-fall arch that caps the outflow spans width - k d",
+          +[](Scene& s) { return &s.orifice.beverloo_k; }, at_least(0)),
       // [push]
       key("push", "x_min", "d",
           "left end of the pushed base section; <= x_max",

@@ -10,7 +10,7 @@ double overlap(double a0, double a1, double b0, double b1) { return std::max(0.0
 }  // namespace
 
 Boundaries::Boundaries(const Grid& grid, const Scene& scene)
-    : grid_(grid), orifice_(scene.orifice), push_(scene.push), walls_(scene.walls) {}
+    : grid_(grid), orifice_(scene.orifice), push_(scene.push), walls_(scene.walls), gravity_(scene.physics.gravity) {}
 
 double Boundaries::open_fraction(const ContinuumState& state, double x0, double x1) const {
   if (!state.orifice_open || x1 <= x0) return 0.0;
@@ -61,6 +61,50 @@ void Boundaries::apply_wall(Eigen::Vector3d& u, const Eigen::Vector3d& n, const 
     u -= (cap / slip) * tangential;  // slide at the Coulomb limit
 }
 
+double Boundaries::arch_speed(const ContinuumState& state, double x) const {
+  const double radius = 0.5 * (state.orifice_width - orifice_.beverloo_k);  // d
+  const double r = x - orifice_.center;
+  if (radius <= 0 || std::abs(r) >= radius) return 0.0;
+  return std::sqrt(2.0 * gravity_ * std::sqrt(radius * radius - r * r));
+}
+
+double Boundaries::node_outflow_cap(const ContinuumState& state, int i) const {
+  if (!state.orifice_open) return 0.0;
+  const double x = grid_.node_x(i);
+  const double x0 = std::max(0.0, x - 0.5 * grid_.h), x1 = std::min(grid_.width(), x + 0.5 * grid_.h);
+  // Mean over the node's half-cells of the arch speed where the base is open
+  // (midpoint rule; the sum over nodes of h * cap is the outflow per unit
+  // depth and packing, whatever h).
+  constexpr int kSamples = 64;
+  const double step = (x1 - x0) / kSamples;
+  double sum = 0;
+  for (int n = 0; n < kSamples; ++n) {
+    const double a = x0 + n * step;
+    const double open = open_fraction(state, a, a + step);
+    if (open > 0) sum += open * arch_speed(state, a + 0.5 * step);
+  }
+  return sum / kSamples;
+}
+
+void Boundaries::constrain_base_node(double closed, double outflow_cap, Eigen::Vector3d& u) const {
+  const Eigen::Vector3d out_down(0, 0, -1), at_rest = Eigen::Vector3d::Zero();
+  if (closed >= 1.0) {
+    apply_wall(u, out_down, at_rest, 1.0, walls_.base_mu);
+    return;
+  }
+  // Over the slot: material leaves no faster than it falls from the free-fall
+  // arch; the part of the node over the closed base adds Coulomb friction with
+  // its share of the reaction.
+  if (u.z() >= -outflow_cap) return;
+  const double held = -outflow_cap - u.z();  // upward impulse per unit mass, sqrt(g d)
+  u.z() = -outflow_cap;
+  const double slip = std::hypot(u.x(), u.y());
+  if (slip == 0.0) return;
+  const double reduce = std::min(slip, walls_.base_mu * closed * held);
+  u.x() -= reduce * u.x() / slip;
+  u.y() -= reduce * u.y() / slip;
+}
+
 bool Boundaries::is_constrained(const ContinuumState& state, int i, int k) const {
   if (i == 0 || i == grid_.nx) return true;
   if (k == 0 && node_open_fraction(state, i) < 1.0) return true;
@@ -75,9 +119,10 @@ void Boundaries::constrain(ContinuumState& state) const {
   const Eigen::Vector3d out_left(-1, 0, 0), out_right(1, 0, 0), out_down(0, 0, -1);
   const Eigen::Vector3d at_rest = Eigen::Vector3d::Zero();
   const Eigen::Vector3d plate_velocity(0, 0, state.push_speed);
-  std::vector<double> base_closed(grid_.nx + 1), plate_cover(grid_.nx + 1);
+  std::vector<double> base_closed(grid_.nx + 1), outflow_cap(grid_.nx + 1), plate_cover(grid_.nx + 1);
   for (int i = 0; i <= grid_.nx; ++i) {
     base_closed[i] = 1.0 - node_open_fraction(state, i);
+    outflow_cap[i] = base_closed[i] < 1.0 ? node_outflow_cap(state, i) : 0.0;
     const double x = grid_.node_x(i);
     plate_cover[i] = plate_coverage(std::max(0.0, x - 0.5 * grid_.h), std::min(grid_.width(), x + 0.5 * grid_.h));
   }
@@ -96,7 +141,7 @@ void Boundaries::constrain(ContinuumState& state) const {
           // with it: the material beside the plate slides along a rigid face.
           u = plate_velocity;
         } else {
-          if (k == 0) apply_wall(u, out_down, at_rest, base_closed[i], walls_.base_mu);
+          if (k == 0) constrain_base_node(base_closed[i], outflow_cap[i], u);
           // The plate face lies between nodes: the first node above it follows
           // the plate in proportion to how near the face is, so the material
           // between them is squeezed out smoothly as the plate rises.

@@ -5,9 +5,12 @@
 // plate's speed) and a local Coulomb criterion on the tangential traction,
 // |sigma_t| <= mu_w (-sigma_nn), applied as a trial-stick update: the impulse
 // that would stop the node's tangential motion relative to the wall is capped
-// by mu_w times the normal impulse. A base node over the open orifice is free;
-// a node partly over it is constrained by its closed fraction, so discharge
-// varies smoothly with the slot width (which is never rounded to the grid).
+// by mu_w times the normal impulse. Over the open slot the base holds nothing
+// back but the free-fall arch: a base node's downward speed is capped by the
+// speed of a fall from a semicircular arch spanning the slot (less Beverloo's
+// empty annulus k d), averaged over the node's half-cells with the closed base
+// counting zero, so the outflow varies smoothly with the slot width (never
+// rounded to the grid) and does not depend on h.
 #pragma once
 
 #include <Eigen/Core>
@@ -46,6 +49,16 @@ class Boundaries {
  private:
   /// One wall on one node: normal n (unit, pointing out of the material into
   /// the wall), wall velocity w, constraint weight s in 0..1, friction mu.
+  /// Speed of fall from the free-fall arch at x over the slot, sqrt(g d):
+  /// sqrt(2 g a(x)), a(x) the height of a semicircular arch of diameter
+  /// width - beverloo_k d over the slot centre (0 outside it).
+  double arch_speed(const ContinuumState& state, double x) const;
+  /// Largest downward speed of base node i: the arch speed averaged over its
+  /// half-cells, the closed base counting 0, sqrt(g d).
+  double node_outflow_cap(const ContinuumState& state, int i) const;
+  /// The base constraint on one base node: a wall where wholly closed, else
+  /// the arch's outflow cap (plus friction on the closed part).
+  void constrain_base_node(double closed, double outflow_cap, Eigen::Vector3d& u) const;
   static void apply_wall(Eigen::Vector3d& u, const Eigen::Vector3d& n, const Eigen::Vector3d& w, double s,
                          double mu);
 
@@ -53,6 +66,7 @@ class Boundaries {
   OrificeParams orifice_;
   PushParams push_;
   WallParams walls_;
+  double gravity_;  ///< d / tau^2
 };
 
 }  // namespace granflow

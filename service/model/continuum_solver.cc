@@ -207,13 +207,9 @@ void ContinuumSolver::update_velocity(bool frozen) {
         const size_t c = g.cell(i, j, k);
         if (!carries_stress(c)) continue;
         const Eigen::Matrix3d sigma = stress_matrix(state_.stress, c) + stress_matrix(state_.viscous_stress, c);
+        // Over the open orifice nothing lies below the base nodes: the weak
+        // form's natural condition, no traction (sigma.n = 0), as at the free surface.
         add_internal_force(g, sigma, volume * state_.fill[c], i, j, k, force);
-        if (k == 0) {
-          // Over the open orifice the stress vanishes at the base: a ghost cell
-          // below holding -sigma (weighted by the open part of the face).
-          const double open = boundaries_.face_open_fraction(state_, i);
-          if (open > 0) add_internal_force(g, -sigma, volume * state_.fill[c] * open, i, j, -1, force);
-        }
       }
   for (size_t n = 0; n < g.nodes(); ++n) force[3 * n + 2] -= state_.node_mass[n] * gravity;
 

@@ -59,6 +59,9 @@ struct OrificeParams {
   double center = 75.0;  ///< x of the slot centre, d
   double width = 8.0;    ///< slot width, d (not rounded to the grid)
   bool open = false;     ///< open at t = 0
+  /// Beverloo's k: the free-fall arch over the slot spans width - beverloo_k d
+  /// (particles cannot use the last ~d/2 .. d at each edge), d.
+  double beverloo_k = 1.5;
 };
 
 /// Rigid plate in the base section x_min..x_max, moving up at `speed`.

@@ -86,10 +86,11 @@ double advect_phi(const Grid& g, const std::vector<double>& node_velocity, const
         if (i + 1 < g.nx) flux(c, g.cell(i + 1, j, k), ux_face(i + 1, j, k), ax);
         if (k + 1 < g.nz) flux(c, g.cell(i, j, k + 1), uz_face(i, j, k + 1), az);
         if (g.ny > 1) flux(c, g.cell(i, g.wrap_y(j + 1), k), uy_face(i, j + 1, k), ay);
-        if (k == 0) {  // base: outward only, through the open part of the slot
+        if (k == 0) {  // base: outward only, through a face over the slot
+          // (its nodes' velocities already carry the open fractions: boundaries.hh)
           const double u = uz_face(i, j, 0), open = in.orifice_open(i);
           if (u < 0 && open > 0) {
-            const double f = -u * old[c] * in.fill_before[c] * az * open * dt;
+            const double f = -u * old[c] * in.fill_before[c] * az * dt;
             outflow[c] += f;
             discharged += f;
           }
