@@ -1,20 +1,25 @@
 #!/usr/bin/env python3
 """Calibrate granflow's physical parameters against the DEM reference silo.
 
-Fits the scene keys of the yield law, the elastic moduli and the wall
-friction (see PARAMETERS) to the 6 d orifice reference of silo_w40
+Fits the scene keys of the yield law, the elastic moduli, the wall
+friction and Beverloo's k of the outflow (see PARAMETERS) to the 6 d orifice reference of silo_w40
 (config/reference/dem/), by a coordinate search: each run is
 `granflow run SCENE --set KEY=VALUE ...` followed by `granflow compare
 --json`, and the cost of a run is (docs/calibration.md)
 
-    J = (e_v / 0.20)^2 + (e_Q / 0.10)^2 + (e_phi / 0.02)^2
+    J = (e_v / 0.20)^2 + (e_Q / 0.10)^2 + (e_phi / 0.02)^2 + (e_s / 0.20)^2
 
 e_v   the time-averaged relative L2 velocity error over the flowing cells
       (compare's overall `velocity_flowing`, windows from --from),
 e_Q   the discharge-rate relative error (least-squares slopes, t >= 5 tau),
 e_phi the time-averaged mean |phi error| over the interior cells,
 
-each divided by the target of issue 4, so J <= 3 when every target is met.
+e_s   the time-averaged relative L2 stress error over the interior cells,
+
+the first three divided by the targets of issue 4; the stress term (scale
+0.20, about the uncalibrated model's error) keeps the fit from buying a
+velocity gain with an unphysical stress field (e.g. a near-frictionless
+material). J <= 4 when every target is met and the stresses are within 20 %.
 Numerical parameters (grid, cfl, discrete interval, relaxation, sweeps) are
 never touched. Results are cached by their overrides in WORKDIR/runs.jsonl,
 so a rerun (or a longer one) reuses what was already computed.
@@ -39,16 +44,23 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 # is one parameter: side walls and base are the same material in the DEM
 # (contact friction 0.5), so walls.mu and walls.base_mu move together.
 PARAMETERS = {
-    "yield.mu_0": (0.15, 0.9, 0.08, False),
+    "yield.mu_0": (0.25, 0.7, 0.05, False),
     "yield.beta": (0.0, 8.0, 1.0, False),
     "yield.phi_0": (0.50, 0.64, 0.02, False),
-    "yield.phi_sep": (0.30, 0.56, 0.04, False),
+    "yield.phi_sep": (0.30, 0.47, 0.04, False),
     "material.bulk_modulus": (500.0, 8000.0, math.log(2.0), True),
     "material.shear_modulus": (250.0, 4000.0, math.log(2.0), True),
     "walls.mu": (0.05, 1.0, 0.1, False),
+    # Beverloo's k sets the free-fall arch (docs/model.md); bounded to the range
+    # reported for spheres, and checked at other widths against LAMMPS.
+    "orifice.beverloo_k": (1.0, 2.0, 0.2, False),
 }
 TIED = {"walls.mu": ["walls.base_mu"]}
-TARGETS = {"velocity": 0.20, "discharge": 0.10, "phi": 0.02}
+TARGETS = {"velocity": 0.20, "discharge": 0.10, "phi": 0.02, "stress": 0.20}
+
+
+def cost_of(errors):
+    return sum((errors[k] / TARGETS[k]) ** 2 for k in TARGETS)
 
 
 def overrides_of(values):
@@ -81,8 +93,11 @@ class Evaluator:
     def cost(self, values):
         sets = overrides_of(values)
         key = run_id(sets, self.args.set + [f"duration={self.args.duration}", f"from={self.args.from_t}"])
-        if key in self.cache:
-            return self.cache[key]
+        if key in self.cache:  # the cost is recomputed: the weights may have changed since
+            r = self.cache[key]
+            if r["status"] == "ok":
+                r["cost"] = cost_of(r["errors"])
+            return r
         a = self.args
         session = os.path.join(a.workdir, "run.h5")
         report = os.path.join(a.workdir, "compare.json")
@@ -112,8 +127,7 @@ class Evaluator:
                     "stress": m["stress"]["value"],
                     "model_rate": j["discharge"]["model_rate"],
                 }
-                cost = sum((errors[k] / TARGETS[k]) ** 2 for k in TARGETS)
-                result.update(status="ok", errors=errors, cost=cost)
+                result.update(status="ok", errors=errors, cost=cost_of(errors))
         self.runs += 1
         self.cache[key] = result
         with open(self.cache_file, "a") as f:

@@ -37,14 +37,16 @@ struct MaterialParams {
   /// Optional piecewise-linear profile of (z in d, phi), sorted by z; overrides phi.
   std::vector<std::pair<double, double>> phi_profile;
   double bulk_modulus = 2000.0;   ///< K, m g / d^2
-  double shear_modulus = 1000.0;  ///< G, m g / d^2
+  double shear_modulus = 2000.0;  ///< G, m g / d^2
 };
 
 /// Drucker-Prager yield mu_y(phi) = clamp(mu_0 + beta (phi - phi_0), mu_min, mu_max),
-/// with an optional mu(I) rate dependence.
+/// with an optional mu(I) rate dependence. mu_0, beta, phi_0, phi_sep, the
+/// moduli, the wall friction and beverloo_k are calibrated on the DEM
+/// reference silo (docs/calibration.md).
 struct YieldParams {
-  double mu_0 = 0.45;     ///< friction coefficient at phi_0
-  double beta = 2.0;      ///< d mu_y / d phi
+  double mu_0 = 0.40;     ///< friction coefficient at phi_0
+  double beta = 4.0;      ///< d mu_y / d phi
   double phi_0 = 0.60;    ///< reference packing fraction
   double mu_min = 0.05;   ///< lower clamp of mu_y
   double mu_max = 1.0;    ///< upper clamp of mu_y
@@ -60,8 +62,8 @@ struct OrificeParams {
   double width = 8.0;    ///< slot width, d (not rounded to the grid)
   bool open = false;     ///< open at t = 0
   /// Beverloo's k: the free-fall arch over the slot spans width - beverloo_k d
-  /// (particles cannot use the last ~d/2 .. d at each edge), d.
-  double beverloo_k = 1.5;
+  /// (particles cannot use the last ~d/2 at each edge), d.
+  double beverloo_k = 1.3;
 };
 
 /// Rigid plate in the base section x_min..x_max, moving up at `speed`.
@@ -73,8 +75,8 @@ struct PushParams {
 };
 
 struct WallParams {
-  double mu = 0.5;        ///< Coulomb friction of the side walls
-  double base_mu = 0.5;   ///< Coulomb friction of the base and the plate
+  double mu = 0.7;        ///< Coulomb friction of the side walls
+  double base_mu = 0.7;   ///< Coulomb friction of the base and the plate
 };
 
 struct NumericsParams {
