@@ -189,9 +189,9 @@ def coordinate_search(ev, start, keys, budget, shrink_below):
     return best, best_r
 
 
-def current_defaults(granflow, scene):
-    """The scene's values of the fitted keys, from `granflow scene --print` if
-    available, else the built-in defaults listed in docs/scene.md."""
+def current_defaults(scene):
+    """The scene's values of the fitted keys: the defaults listed in
+    docs/scene.md, overridden by what the scene file pins."""
     values = {}
     doc = os.path.join(ROOT, "docs", "scene.md")
     with open(doc) as f:
@@ -230,7 +230,7 @@ def main():
     p.add_argument("--evaluate", action="store_true", help="only evaluate the start point")
     a = p.parse_args()
 
-    start = current_defaults(a.granflow, a.scene)
+    start = current_defaults(a.scene)
     for s in a.start:
         k, v = s.split("=", 1)
         if k not in PARAMETERS:
