@@ -492,6 +492,17 @@ void ContinuumSolver::nudge_surface(const std::vector<double>& solid_fraction, d
 // ---------------------------------------------------------------- drivers
 
 EquilibriumReport ContinuumSolver::relax_to_equilibrium() {
+  // A pile whose weight would strain it elastically by more than 1/2 is outside
+  // the small-strain model; with the outflow capped at the orifice it would not
+  // blow up but creep on without meaning.
+  const double load = kSolidDensity * scene_.material.phi * scene_.physics.gravity * scene_.material.fill_height;
+  if (load > 0.5 * moduli_.bulk) {
+    std::ostringstream s;
+    s << "the material is too soft for its load: rho g H / K = " << load / moduli_.bulk
+      << " (material.bulk_modulus K = " << moduli_.bulk << ", rho g H = " << load
+      << "), an elastic strain the model cannot carry: K must be well above rho g H";
+    throw NumericalError(s.str());
+  }
   // A static pile before t = 0: orifice closed, plate at rest, material frozen.
   const bool was_open = state_.orifice_open;
   const double speed = state_.push_speed;
