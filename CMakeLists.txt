@@ -31,6 +31,7 @@ add_subdirectory(service/cli)
 add_subdirectory(idl)
 add_subdirectory(service/dds)
 add_subdirectory(service/daemon)
+add_subdirectory(clients)
 
 if(GRANFLOW_BUILD_TESTS)
   enable_testing()

@@ -67,6 +67,11 @@ fdds::DomainParticipantQos participant_qos(const std::string& name, const Transp
     for (const auto& peer : config.discovery_peers) builtin.initialPeersList.push_back(udp_locator(peer));
     builtin.metatrafficUnicastLocatorList.push_back(udp_locator(udp->interfaceWhiteList.front()));
     builtin.avoid_builtin_multicast = true;
+    // A running participant tells a newcomer about itself only at its next
+    // periodic announcement (Fast DDS 2.9, unicast discovery): at the default
+    // 3 s a fresh granctl waited ~3 s for the daemon; at 0.25 s it matches in
+    // ~0.3 s, for 4 x participant_slots small datagrams a second on loopback.
+    builtin.discovery_config.leaseDuration_announcementperiod = eprosima::fastrtps::Duration_t(0, 250'000'000);
   }
   return qos;
 }

@@ -44,3 +44,12 @@ gtest_discover_tests(granflow_daemon_commands_tests DISCOVERY_MODE PRE_TEST
   PROPERTIES TIMEOUT 120 LABELS "integration;dds")
 gtest_discover_tests(granflow_daemon_timing_tests DISCOVERY_MODE PRE_TEST
   PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE LABELS "integration;dds")
+
+# granctl as a real child process, against an in-test fake daemon (DDS
+# responder in the test process), in a private network namespace.
+add_executable(granctl_tests granctl_fake_test.cc)
+target_compile_definitions(granctl_tests PRIVATE GRANCTL_BIN="$<TARGET_FILE:granctl>" PYTHON3="${Python3_EXECUTABLE}")
+target_link_libraries(granctl_tests PRIVATE granflow_dds granflow_test_support GTest::gtest_main)
+add_dependencies(granctl_tests granctl)
+set_target_properties(granctl_tests PROPERTIES CROSSCOMPILING_EMULATOR ${CMAKE_SOURCE_DIR}/deploy/netns-launch)
+gtest_discover_tests(granctl_tests DISCOVERY_MODE PRE_TEST PROPERTIES TIMEOUT 120 LABELS "integration;dds")

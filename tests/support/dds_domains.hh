@@ -20,4 +20,18 @@ inline constexpr int daemon_shm = 117;
 inline constexpr int daemon_killed_client = 118;
 inline constexpr int bench_frames = 130;
 
+// granctl against the in-test fake daemon (tests/integration/granctl_fake_test.cc).
+inline constexpr int granctl_fake_accept = 140;
+inline constexpr int granctl_fake_reject = 141;
+inline constexpr int granctl_fake_absent = 142;
+inline constexpr int granctl_fake_silent = 143;
+inline constexpr int granctl_fake_foreign = 144;
+inline constexpr int granctl_fake_state = 145;
+inline constexpr int granctl_fake_config = 146;
+inline constexpr int granctl_fake_watch = 147;
+inline constexpr int granctl_fake_concurrent = 148;
+inline constexpr int granctl_fake_slow = 149;
+inline constexpr int granctl_fake_killed = 150;
+inline constexpr int granctl_fake_big_frames = 151;
+
 }  // namespace granflow::test::dds_domain

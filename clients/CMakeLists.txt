@@ -1,0 +1,2 @@
+# Clients of a running granflowd (DESIGN.md §1): granctl, the operator's tool.
+add_subdirectory(granctl)

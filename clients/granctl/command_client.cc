@@ -1,0 +1,87 @@
+#include "granctl/command_client.hh"
+
+#include <fmt/format.h>
+
+#include <chrono>
+#include <thread>
+
+namespace granflow::granctl {
+
+namespace fdds = eprosima::fastdds::dds;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+/// Waits until `writer` has a matched reader and `reader` a matched writer.
+bool wait_for_daemon(fdds::DataWriter& writer, fdds::DataReader& reader, const Deadline& deadline,
+                     std::string& missing) {
+  fdds::PublicationMatchedStatus publication{};
+  fdds::SubscriptionMatchedStatus subscription{};
+  for (;;) {
+    writer.get_publication_matched_status(publication);
+    reader.get_subscription_matched_status(subscription);
+    if (publication.current_count > 0 && subscription.current_count > 0) return true;
+    if (deadline.expired()) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  if (publication.current_count == 0 && subscription.current_count == 0)
+    missing = fmt::format("no reader on {} and no writer on {}", writer.get_topic()->get_name(),
+                          reader.get_topicdescription()->get_name());
+  else if (publication.current_count == 0)
+    missing = fmt::format("no reader on {}", writer.get_topic()->get_name());
+  else
+    missing = fmt::format("no writer on {}", reader.get_topicdescription()->get_name());
+  return false;
+}
+
+}  // namespace
+
+std::uint64_t fresh_seq() {
+  return static_cast<std::uint64_t>(
+      std::chrono::duration_cast<std::chrono::microseconds>(std::chrono::system_clock::now().time_since_epoch())
+          .count());
+}
+
+CommandOutcome send_command(dds::Participant& participant, const granflow::BoundaryCommand& command,
+                            const Deadline& deadline) {
+  CommandOutcome outcome;
+  outcome.command = command;
+  const auto start = Clock::now();
+  // Acks first: the reader exists (and is announced) before the command can be sent.
+  fdds::DataReader* acks = participant.create_reader(command.unit(), dds::TopicKind::ack);
+  fdds::DataWriter* commands = participant.create_writer(command.unit(), dds::TopicKind::command);
+
+  if (!wait_for_daemon(*commands, *acks, deadline, outcome.detail)) {
+    outcome.result = CommandOutcome::Result::no_daemon;
+    outcome.detail = fmt::format("no daemon of unit '{}' on domain {} within the timeout ({})", command.unit(),
+                                 participant.domain(), outcome.detail);
+    return outcome;
+  }
+  outcome.match_seconds = seconds_since(start);
+
+  granflow::BoundaryCommand to_send = command;
+  const auto sent = Clock::now();
+  if (!commands->write(&to_send)) throw std::runtime_error("DDS: writing the command failed");
+
+  granflow::CommandAck ack;
+  fdds::SampleInfo info;
+  for (;;) {
+    while (acks->take_next_sample(&ack, &info) == ReturnCode_t::RETCODE_OK) {
+      if (!info.valid_data || ack.source() != command.source() || ack.seq() != command.seq()) continue;
+      outcome.round_trip_seconds = seconds_since(sent);
+      outcome.ack = ack;
+      outcome.result = ack.accepted() ? CommandOutcome::Result::accepted : CommandOutcome::Result::rejected;
+      return outcome;
+    }
+    if (deadline.expired()) break;
+    acks->wait_for_unread_message(eprosima::fastrtps::Duration_t(static_cast<long double>(std::min(deadline.remaining(), 0.5))));
+  }
+  outcome.result = CommandOutcome::Result::no_answer;
+  outcome.detail = fmt::format("the daemon of unit '{}' did not acknowledge seq {} within the timeout",
+                               command.unit(), command.seq());
+  return outcome;
+}
+
+}  // namespace granflow::granctl

@@ -1,0 +1,35 @@
+// Heat map: a FieldSlice drawn as terminal text, z up. In colour, each text
+// cell shows two grid cells stacked (the upper-half block U+2580 with the
+// upper cell as foreground and the lower one as background), so grid cells
+// stay square; plain mode uses one ASCII character per cell from a ramp.
+// Colours follow the viridis map (dark purple = low, yellow = high).
+#pragma once
+
+#include <string>
+
+#include "granctl/field_slice.hh"
+#include "granctl/granctl_options.hh"
+
+namespace granflow::granctl {
+
+/// The value range mapped onto the colour map.
+struct ColorScale {
+  double low = 0, high = 1;
+};
+
+/// phi: fixed [0, 0.7]; speed and pressure: [0, the slice's largest value].
+ColorScale scale_for(const FieldSlice& slice, WatchField field);
+
+/// Colors::automatic resolved from the environment: truecolor when
+/// COLORTERM is "truecolor" or "24bit", else 256 colours.
+Colors resolve_colors(Colors requested);
+
+/// The map inside a frame of box-drawing walls, one string of lines. Cells
+/// are averaged in square blocks until it fits `max_columns` x `max_lines`.
+std::string render_heat_map(const FieldSlice& slice, const ColorScale& scale, Colors colors, int max_columns,
+                            int max_lines);
+
+/// One line: `label low [colour bar] high`.
+std::string render_legend(const std::string& label, const ColorScale& scale, Colors colors);
+
+}  // namespace granflow::granctl
