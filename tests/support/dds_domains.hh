@@ -34,4 +34,11 @@ inline constexpr int granctl_fake_slow = 149;
 inline constexpr int granctl_fake_killed = 150;
 inline constexpr int granctl_fake_big_frames = 151;
 
+// granctl against the real granflowd (tests/integration/granctl_daemon_test.cc).
+inline constexpr int granctl_daemon_orifice = 152;
+inline constexpr int granctl_daemon_push = 153;
+inline constexpr int granctl_daemon_invalid = 154;
+inline constexpr int granctl_daemon_concurrent = 155;
+inline constexpr int granctl_daemon_killed = 156;
+
 }  // namespace granflow::test::dds_domain
