@@ -30,10 +30,13 @@ std::unique_ptr<dds::Participant> open_participant(const GranctlOptions& options
   if (!options.dds_config.empty()) {
     config = dds::read_transport_config(options.dds_config);
   } else {
-    // A shared-memory segment holds what its participant sends: granctl sends
-    // only small commands (frames it receives sit in the daemon's segment),
-    // and preparing the default 64 MiB took ~0.8 s of every granctl run.
-    config.shm_segment_bytes = granctl_shm_segment_bytes;
+    // UDP on loopback only, no shared memory: granctl is short-lived and may
+    // be killed, and a later granctl that reuses a killed one's participant
+    // id (hence its shared-memory port) was never reached by the daemon,
+    // which kept writing into the dead process's port (Fast DDS 2.9; seen
+    // as a missing ack and no status). Without shared memory granctl also
+    // starts faster and leaves nothing in /dev/shm when killed.
+    config.shared_memory = false;
   }
   return std::make_unique<dds::Participant>(options.domain, command_source(), config);
 }

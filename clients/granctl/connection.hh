@@ -5,7 +5,6 @@
 #pragma once
 
 #include <chrono>
-#include <cstdint>
 #include <memory>
 #include <string>
 
@@ -38,10 +37,8 @@ std::string command_source();
 /// stdout carries only granctl's results (--json stays parseable).
 void route_dds_log_to_stderr();
 
-/// granctl's shared-memory segment without --dds-config, bytes.
-inline constexpr std::uint32_t granctl_shm_segment_bytes = 1u << 20;
-
-/// Opens the participant for `options` (domain, --dds-config). Throws
+/// Opens the participant for `options`: UDP on 127.0.0.1 without shared
+/// memory by default, the --dds-config network when given. Throws
 /// ConfigError for a bad config file.
 std::unique_ptr<dds::Participant> open_participant(const GranctlOptions& options);
 

@@ -46,10 +46,20 @@ gtest_discover_tests(granflow_daemon_timing_tests DISCOVERY_MODE PRE_TEST
   PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE LABELS "integration;dds")
 
 # granctl as a real child process, against an in-test fake daemon (DDS
-# responder in the test process), in a private network namespace.
-add_executable(granctl_tests granctl_fake_test.cc)
-target_compile_definitions(granctl_tests PRIVATE GRANCTL_BIN="$<TARGET_FILE:granctl>" PYTHON3="${Python3_EXECUTABLE}")
-target_link_libraries(granctl_tests PRIVATE granflow_dds granflow_test_support GTest::gtest_main)
-add_dependencies(granctl_tests granctl)
-set_target_properties(granctl_tests PROPERTIES CROSSCOMPILING_EMULATOR ${CMAKE_SOURCE_DIR}/deploy/netns-launch)
-gtest_discover_tests(granctl_tests DISCOVERY_MODE PRE_TEST PROPERTIES TIMEOUT 120 LABELS "integration;dds")
+# responder in the test process), and against the real granflowd (serially:
+# it runs a daemon and times waits). Each in a private network namespace.
+foreach(suite fake daemon)
+  add_executable(granctl_${suite}_tests granctl_${suite}_test.cc)
+  target_compile_definitions(granctl_${suite}_tests PRIVATE
+    GRANCTL_BIN="$<TARGET_FILE:granctl>"
+    GRANFLOWD_BIN="$<TARGET_FILE:granflowd>"
+    GRANFLOW_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+    PYTHON3="${Python3_EXECUTABLE}")
+  target_link_libraries(granctl_${suite}_tests PRIVATE granflow_dds granflow_test_support GTest::gtest_main)
+  add_dependencies(granctl_${suite}_tests granctl granflowd)
+  set_target_properties(granctl_${suite}_tests PROPERTIES
+    CROSSCOMPILING_EMULATOR ${CMAKE_SOURCE_DIR}/deploy/netns-launch)
+endforeach()
+gtest_discover_tests(granctl_fake_tests DISCOVERY_MODE PRE_TEST PROPERTIES TIMEOUT 120 LABELS "integration;dds")
+gtest_discover_tests(granctl_daemon_tests DISCOVERY_MODE PRE_TEST
+  PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE LABELS "integration;dds")

@@ -16,12 +16,14 @@
 #include "dds/participant.hh"
 #include "granctl_processes.hh"
 #include "granflow.h"
+#include "support/child_process.hh"
 #include "support/dds_domains.hh"
+#include "support/temp_dir.hh"
 
 namespace fdds = eprosima::fastdds::dds;
 using granflow::dds::Participant;
 using granflow::dds::TopicKind;
-using granflow::test::BackgroundProcess;
+using granflow::test::ChildProcess;
 using granflow::test::granctl;
 using granflow::test::granctl_args;
 namespace domain = granflow::test::dds_domain;
@@ -384,11 +386,11 @@ TEST(GranctlFake, SlowAnswerWithinTheTimeoutIsAccepted) {
 
 TEST(GranctlFake, KilledGranctlDoesNotStopTheNextOne) {
   FakeDaemon fake(domain::granctl_fake_killed, "silo", {.delay_ms = 800});
-  BackgroundProcess victim({GRANCTL_BIN, "--unit", "silo", "--domain", std::to_string(domain::granctl_fake_killed),
+  ChildProcess victim({GRANCTL_BIN, "--unit", "silo", "--domain", std::to_string(domain::granctl_fake_killed),
                             "--timeout", "10", "pause"});
   for (int i = 0; i < 1000 && fake.received().empty(); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
   ASSERT_EQ(fake.received().size(), 1u) << "the victim sent its command";
-  victim.send(SIGKILL);  // mid-wait: the fake is still composing its answer
+  victim.signal(SIGKILL);  // mid-wait: the fake is still composing its answer
   EXPECT_EQ(victim.wait_for(5), 128 + SIGKILL);
   const auto next = granctl(granctl_args("silo", domain::granctl_fake_killed, 10, {"resume"}));
   EXPECT_EQ(next.result.exit_code, 0) << next.result.err;
@@ -396,8 +398,8 @@ TEST(GranctlFake, KilledGranctlDoesNotStopTheNextOne) {
 }
 
 TEST(GranctlFake, WatchReceivesSeedSizedFrames) {
-  // ~1.5 MB frames: they sit in the sender's shared-memory segment, so
-  // granctl's own small segment (1 MiB) does not limit what it can receive.
+  // ~1.5 MB frames, the size of a seed-silo frame: granctl receives them over
+  // UDP on loopback (it uses no shared memory).
   FakeDaemon fake(domain::granctl_fake_big_frames, "silo");
   constexpr uint32_t nx = 340, ny = 4, nz = 25;
   fake.start_frames(test_frame("silo", nx, ny, nz));
