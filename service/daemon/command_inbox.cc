@@ -18,10 +18,15 @@ void CommandInbox::on_data_available(eprosima::fastdds::dds::DataReader* reader)
   if (any) arrived_.notify_one();
 }
 
-std::deque<granflow::BoundaryCommand> CommandInbox::take() {
+std::deque<granflow::BoundaryCommand> CommandInbox::take(std::size_t max) {
   std::lock_guard lock(mutex_);
   std::deque<granflow::BoundaryCommand> out;
-  out.swap(queue_);
+  if (queue_.size() <= max) {
+    out.swap(queue_);
+  } else {
+    out.assign(queue_.begin(), queue_.begin() + static_cast<std::ptrdiff_t>(max));
+    queue_.erase(queue_.begin(), queue_.begin() + static_cast<std::ptrdiff_t>(max));
+  }
   return out;
 }
 

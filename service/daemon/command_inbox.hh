@@ -20,8 +20,8 @@ class CommandInbox : public eprosima::fastdds::dds::DataReaderListener {
  public:
   void on_data_available(eprosima::fastdds::dds::DataReader* reader) override;
 
-  /// Everything queued so far, oldest first.
-  std::deque<granflow::BoundaryCommand> take();
+  /// The oldest `max` commands queued so far (all of them if fewer), oldest first.
+  std::deque<granflow::BoundaryCommand> take(std::size_t max);
   /// Waits until a command is queued or `deadline`.
   void wait_until(std::chrono::steady_clock::time_point deadline);
 

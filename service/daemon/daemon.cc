@@ -24,6 +24,8 @@ namespace {
 constexpr double kRestSpeed = 1e-3;
 /// Sim time (tau) the silo must stay at rest before the daemon stops stepping.
 constexpr double kRestTime = 2.0;
+/// Commands handled per pass of the step loop (the rest wait for the next pass).
+constexpr std::size_t kMaxCommandsPerBatch = 64;
 /// A backlog larger than this (wall seconds) is dropped, not caught up.
 constexpr double kMaxBacklogSeconds = 1.0;
 /// Longest wait between looks at the stop flag and the clocks.
@@ -155,7 +157,9 @@ dds::CommandContext Daemon::command_context() const {
 }
 
 void Daemon::handle_commands() {
-  std::deque<granflow::BoundaryCommand> commands = inbox_.take();
+  // A bounded batch per pass of the loop, so a client flooding commands costs
+  // its own answers latency but never stops the steps and Status of the rest.
+  std::deque<granflow::BoundaryCommand> commands = inbox_.take(kMaxCommandsPerBatch);
   if (commands.empty()) return;
   // In seq order per source: each source's commands are sorted by seq within
   // the slots that source occupies in the batch (one writer's samples arrive
