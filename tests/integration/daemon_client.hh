@@ -63,10 +63,11 @@ std::optional<T> wait_sample(fdds::DataReader* reader, double seconds, const std
 
 class DaemonClient {
  public:
-  DaemonClient(int domain, const std::string& unit, const std::string& source = "")
+  DaemonClient(int domain, const std::string& unit, const std::string& source = "",
+               const dds::TransportConfig& transport = dds::TransportConfig{})
       : unit_(unit),
         source_(source.empty() ? "test@" + std::to_string(getpid()) + ":" + unit : source),
-        participant_(domain, "daemon_test_client", dds::TransportConfig{}) {
+        participant_(domain, "daemon_test_client", transport) {
     commands_ = participant_.create_writer(unit, dds::TopicKind::command);
     acks_ = participant_.create_reader(unit, dds::TopicKind::ack);
     state_ = participant_.create_reader(unit, dds::TopicKind::state);

@@ -284,10 +284,15 @@ TEST(DaemonCommands, AKilledClientDoesNotHarmTheDaemon) {
   auto daemon = start_daemon(domain, "silo", "config/tests/silo_small.toml", {"--pace", "0.1"});
   // A client process that sends commands as fast as it gets acks, killed mid-stream. Forked before this
   // process opens any participant (Fast DDS must not be inherited across fork).
+  // Clients on UDP only, as granctl is: a SIGKILLed shared-memory client leaves its port behind, and a
+  // new client that gets the same participant id then intermittently receives nothing (Fast DDS 2.9;
+  // docs/dds.md, "Known problem"). That is a transport problem of its own, not what this test checks.
+  granflow::dds::TransportConfig udp_only;
+  udp_only.shared_memory = false;
   const pid_t chatty = fork();
   ASSERT_GE(chatty, 0);
   if (chatty == 0) {
-    DaemonClient client(domain, "silo", "chatty");
+    DaemonClient client(domain, "silo", "chatty", udp_only);
     if (!client.wait_for_daemon()) _exit(69);
     for (;;) {
       auto c = client.command(granflow::SET_PUSH_SPEED);  // silo_small has no plate: rejected, but answered
@@ -302,7 +307,7 @@ TEST(DaemonCommands, AKilledClientDoesNotHarmTheDaemon) {
   ASSERT_TRUE(WIFSIGNALED(status)) << "the chatty client exited by itself (" << status << ")";
   ASSERT_TRUE(daemon->running()) << daemon->err();
 
-  DaemonClient client(domain, "silo");
+  DaemonClient client(domain, "silo", "", udp_only);
   ASSERT_TRUE(client.wait_for_daemon()) << daemon->err();
   // (Once in eight runs on the loaded machine no Status came within 10 s of the match: 30 s allowed.)
   auto first = client.wait_status(30);
