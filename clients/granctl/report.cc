@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "dds/command_validation.hh"
 #include "granctl/json_object.hh"
 
 namespace granflow::granctl {
@@ -30,18 +31,6 @@ std::string result_name(CommandOutcome::Result result) {
 
 namespace {
 
-std::string kind_name(granflow::CommandKind kind) {
-  switch (kind) {
-    case granflow::ORIFICE_OPEN: return "orifice_open";
-    case granflow::ORIFICE_CLOSE: return "orifice_close";
-    case granflow::SET_PUSH_SPEED: return "set_push_speed";
-    case granflow::PAUSE: return "pause";
-    case granflow::RESUME: return "resume";
-    case granflow::RESET: return "reset";
-  }
-  return fmt::format("unknown({})", static_cast<unsigned>(kind));
-}
-
 std::string yes_no(bool b) { return b ? "yes" : "no"; }
 
 /// Seconds as milliseconds rounded to microseconds.
@@ -59,7 +48,7 @@ std::string describe(const granflow::BoundaryCommand& c) {
     case granflow::RESUME: return "resume";
     case granflow::RESET: return "reset";
   }
-  return kind_name(c.kind());
+  return dds::kind_name(c.kind());
 }
 
 std::string outcome_text(const CommandOutcome& o) {
@@ -81,7 +70,7 @@ std::string outcome_json(const CommandOutcome& o) {
   JsonObject j;
   j.add("result", result_name(o.result))
       .add("command", describe(o.command))
-      .add("kind", kind_name(o.command.kind()))
+      .add("kind", dds::kind_name(o.command.kind()))
       .add("unit", o.command.unit())
       .add("source", o.command.source())
       .add("seq", static_cast<std::uint64_t>(o.command.seq()));
