@@ -1,6 +1,9 @@
 // CommandInbox: the listener of the cmd/boundary reader. Fast DDS calls it on
 // its own thread; it only queues the commands. The step loop takes them
-// between steps (and waits on it when it has nothing to step).
+// between steps (and waits on it when it has nothing to step). A command is
+// released once its sender can hear the answer: the ack writer has matched a
+// reader of the sender's participant (acks are volatile; see
+// dds/reply_readers.hh), or kReplyWait has passed since it arrived.
 #pragma once
 
 #include <atomic>
@@ -12,23 +15,42 @@
 #include <fastdds/dds/publisher/DataWriterListener.hpp>
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
 
+#include "dds/reply_readers.hh"
 #include "granflow.h"
 
 namespace granflow {
 
 class CommandInbox : public eprosima::fastdds::dds::DataReaderListener {
  public:
+  using Clock = std::chrono::steady_clock;
+  /// Longest a command waits for its sender's ack reader to be matched.
+  static constexpr auto kReplyWait = std::chrono::seconds(2);
+
+  CommandInbox();
   void on_data_available(eprosima::fastdds::dds::DataReader* reader) override;
 
-  /// The oldest `max` commands queued so far (all of them if fewer), oldest first.
+  /// The listener to install on the ack writer (it tracks whom acks reach).
+  dds::ReplyReaders& ack_readers() { return ack_readers_; }
+  /// The oldest `max` released commands (all of them if fewer), oldest first.
   std::deque<granflow::BoundaryCommand> take(std::size_t max);
-  /// Waits until a command is queued or `deadline`.
-  void wait_until(std::chrono::steady_clock::time_point deadline);
+  /// Waits until a command is released or `deadline`.
+  void wait_until(Clock::time_point deadline);
 
  private:
+  /// A command with who sent it and when it arrived.
+  struct Queued {
+    granflow::BoundaryCommand command;
+    dds::ReplyReaders::ParticipantId sender;
+    Clock::time_point arrived;
+  };
+  bool released(const Queued& q, Clock::time_point now) const;
+  bool any_released_locked(Clock::time_point now) const;  ///< mutex_ held
+  Clock::time_point next_timeout_locked() const;          ///< mutex_ held; max() if none waits
+
+  dds::ReplyReaders ack_readers_;
   std::mutex mutex_;
   std::condition_variable arrived_;
-  std::deque<granflow::BoundaryCommand> queue_;
+  std::deque<Queued> queue_;
 };
 
 /// Counts the matched readers of a writer (publication matched status), so

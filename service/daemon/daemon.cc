@@ -53,7 +53,7 @@ Daemon::Daemon(const DaemonOptions& options, const Scene& scene, const dds::Tran
 
   auto log = logger("dds");
   participant_ = std::make_unique<dds::Participant>(options_.domain, "granflowd/" + options_.unit, transport);
-  ack_writer_ = participant_->create_writer(options_.unit, dds::TopicKind::ack);
+  ack_writer_ = participant_->create_writer(options_.unit, dds::TopicKind::ack, &inbox_.ack_readers());
   state_writer_ = participant_->create_writer(options_.unit, dds::TopicKind::state);
   status_writer_ = participant_->create_writer(options_.unit, dds::TopicKind::status);
   fields_ = std::make_unique<SampleHandoff<granflow::FieldFrame>>(

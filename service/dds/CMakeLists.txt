@@ -9,6 +9,7 @@ add_library(granflow_dds STATIC
   participant.cc
   shm_cleanup.cc
   command_validation.cc
-  field_frame_builder.cc)
+  field_frame_builder.cc
+  reply_readers.cc)
 target_include_directories(granflow_dds PUBLIC ${CMAKE_SOURCE_DIR}/service)
 target_link_libraries(granflow_dds PUBLIC granflow_idl granflow_io granflow_model fastrtps fastcdr tomlplusplus::tomlplusplus fmt::fmt)

@@ -10,6 +10,7 @@
 #include <thread>
 
 #include "dds/participant.hh"
+#include "dds/reply_readers.hh"
 #include "granflow.h"
 #include "model/errors.hh"
 #include "support/dds_domains.hh"
@@ -57,6 +58,48 @@ TEST(DdsTransport, FieldFramesReachAnotherProcess) {
   EXPECT_EQ(source.exit_code, 0) << source.err;
   EXPECT_EQ(last_step, frames - 1) << "the last frame must arrive (reliable, keep-last 1)";
   EXPECT_GE(received, 1);
+}
+
+// The replier's view of who can hear its acks: the ack writer's ReplyReaders
+// knows the requester's reader (by the participant that sent the command)
+// once matched, and forgets it when the reader goes.
+TEST(DdsTransport, ReplyReadersKnowTheRequestersAckReader) {
+  const int domain = granflow::test::dds_domain::transport_reply_readers;
+  granflow::dds::ReplyReaders ack_readers;
+  Participant replier(domain, "replier", TransportConfig{});
+  fdds::DataWriter* acks = replier.create_writer("u1", TopicKind::ack, &ack_readers);
+  fdds::DataReader* commands = replier.create_reader("u1", TopicKind::command);
+
+  Participant requester(domain, "requester", TransportConfig{});
+  fdds::DataReader* requester_acks = requester.create_reader("u1", TopicKind::ack);
+  fdds::DataWriter* requester_commands = requester.create_writer("u1", TopicKind::command);
+  fdds::PublicationMatchedStatus matched{};
+  for (int i = 0; i < 1000 && matched.current_count == 0; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    requester_commands->get_publication_matched_status(matched);
+  }
+  ASSERT_EQ(matched.current_count, 1);
+  granflow::BoundaryCommand command;
+  command.unit("u1");
+  command.source("test");
+  command.seq(1);
+  ASSERT_TRUE(requester_commands->write(&command));
+  fdds::SampleInfo info;
+  ASSERT_TRUE(commands->wait_for_unread_message(eprosima::fastrtps::Duration_t(10, 0)));
+  ASSERT_EQ(commands->take_next_sample(&command, &info), ReturnCode_t::RETCODE_OK);
+  const auto sender = granflow::dds::sender_of(info);
+  EXPECT_EQ(sender, requester.native().guid().guidPrefix);
+  EXPECT_TRUE(ack_readers.wait_for_reader_of(sender, std::chrono::seconds(10)));
+  EXPECT_FALSE(ack_readers.has_reader_of(replier.native().guid().guidPrefix)) << "no ack reader of its own";
+
+  requester.delete_reader(requester_acks);
+  bool gone = false;
+  for (int i = 0; i < 1000 && !gone; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    gone = !ack_readers.has_reader_of(sender);
+  }
+  EXPECT_TRUE(gone) << "a deleted reader is unmatched";
+  replier.delete_writer(acks);  // before ack_readers goes out of scope
 }
 
 TEST(DdsTransport, ProfilesCannotEnableBuiltinTransports) {

@@ -14,6 +14,7 @@
 #include <thread>
 
 #include "dds/participant.hh"
+#include "dds/reply_readers.hh"
 #include "granctl_processes.hh"
 #include "granflow.h"
 #include "support/child_process.hh"
@@ -50,7 +51,7 @@ class FakeDaemon : public fdds::DataReaderListener {
     state_.has_plate(true);
     state_.plate_height(1.25);
     state_.sim_time(3.5);
-    acks_ = participant_.create_writer(unit_, TopicKind::ack);
+    acks_ = participant_.create_writer(unit_, TopicKind::ack, &ack_readers_);
     state_writer_ = participant_.create_writer(unit_, TopicKind::state);
     status_writer_ = participant_.create_writer(unit_, TopicKind::status);
     fields_ = participant_.create_writer(unit_, TopicKind::fields);
@@ -84,6 +85,8 @@ class FakeDaemon : public fdds::DataReaderListener {
         received_.push_back(command);
       }
       if (!behaviour_.answer) continue;
+      // As granflowd: answer once the sender's ack reader is matched (acks are volatile).
+      ack_readers_.wait_for_reader_of(granflow::dds::sender_of(info), std::chrono::seconds(2));
       if (behaviour_.delay_ms) std::this_thread::sleep_for(std::chrono::milliseconds(behaviour_.delay_ms));
       granflow::CommandAck ack;
       ack.unit(unit_);
@@ -135,6 +138,7 @@ class FakeDaemon : public fdds::DataReaderListener {
  private:
   std::string unit_;
   FakeBehaviour behaviour_;
+  granflow::dds::ReplyReaders ack_readers_;  ///< before participant_: outlives the ack writer
   Participant participant_;
   fdds::DataWriter* acks_ = nullptr;
   fdds::DataWriter* state_writer_ = nullptr;

@@ -7,6 +7,7 @@ namespace granflow::test::dds_domain {
 
 inline constexpr int transport_frames = 101;
 inline constexpr int transport_profiles = 102;
+inline constexpr int transport_reply_readers = 103;
 
 // granflowd (tests/integration/daemon_*_test.cc, tests/bench/bench_dds_frames.cc)
 inline constexpr int daemon_commands = 110;
