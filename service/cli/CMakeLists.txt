@@ -10,7 +10,8 @@ add_library(granflow_cli STATIC
   compare_command.cc
   plot_fields.cc
   plot_render.cc
-  plot_command.cc)
+  plot_command.cc
+  xdmf_command.cc)
 target_include_directories(granflow_cli PUBLIC ${CMAKE_SOURCE_DIR}/service)
 target_compile_definitions(granflow_cli PRIVATE GRANFLOW_VERSION="${PROJECT_VERSION}")
 find_package(PkgConfig REQUIRED)

@@ -2,7 +2,7 @@
 //
 // Subcommands: run (a headless batch run), scene (validate and print a scene),
 // compare (a session against a DEM reference, docs/compare.md), plot (a frame's
-// field as a PNG, docs/cli.md).
+// field as a PNG, docs/cli.md), xdmf (a session's ParaView sidecar, docs/session.md).
 //
 // Example run (the drainage seed scene for 20 tau, a narrower orifice, recorded):
 //   build/bin/granflow run config/silo_seed.toml --duration 20 --set orifice.width=6.5
@@ -27,6 +27,7 @@
 #include "cli/plot_command.hh"
 #include "cli/run_command.hh"
 #include "cli/scene_command.hh"
+#include "cli/xdmf_command.hh"
 #include "model/errors.hh"
 
 namespace {
@@ -64,6 +65,8 @@ int main(int argc, char** argv) {
   CLI::App* compare_cmd = granflow::add_compare_command(app, compare);
   granflow::PlotOptions plot;
   CLI::App* plot_cmd = granflow::add_plot_command(app, plot);
+  granflow::XdmfOptions xdmf;
+  CLI::App* xdmf_cmd = granflow::add_xdmf_command(app, xdmf);
 
   try {
     app.parse(argc, argv);
@@ -77,6 +80,7 @@ int main(int argc, char** argv) {
     if (scene_cmd->parsed()) return granflow::scene_command(scene);
     if (compare_cmd->parsed()) return granflow::compare_command(compare);
     if (plot_cmd->parsed()) return granflow::plot_command(plot);
+    if (xdmf_cmd->parsed()) return granflow::xdmf_command(xdmf);
     return 64;
   } catch (const granflow::Interrupted& e) {
     report(e);

@@ -16,6 +16,7 @@
 #include "cli/summary_json.hh"
 #include "io/scene_file.hh"
 #include "io/session_writer.hh"
+#include "io/xdmf_sidecar.hh"
 #include "cli/run_model.hh"
 #include "model/errors.hh"
 
@@ -203,6 +204,21 @@ int run_command(const RunOptions& o) {
   summary.wall_seconds = wall.seconds();
   if (writer) summary.frames = writer->frames(), summary.snapshots = writer->snapshots();
   writer.reset();  // close the session (the frames written so far stay) before reporting
+  if (summary.frames > 0) {
+    // The ParaView sidecar of what was recorded, also after a failure or an interrupt.
+    try {
+      const Stopwatch xdmf_clock;
+      const XdmfSidecar s = write_xdmf_sidecar(o.out);
+      logger("io")->info("XDMF sidecar {} ({} frames, {} particle snapshots, {:.3g} MB, {:.3g} s)", s.xdmf_path,
+                         s.frames, s.snapshots, double(s.bytes) / 1e6, xdmf_clock.seconds());
+    } catch (const std::exception& e) {
+      logger("io")->error("XDMF sidecar not written: {}", e.what());
+      if (!failure) {  // else the run's own failure decides the status and the exit code
+        summary.status = std::string("XDMF sidecar not written: ") + e.what();
+        failure = std::current_exception();
+      }
+    }
+  }
   if (model) {
     const ContinuumSolver& solver = model->continuum();
     summary.sim_time = solver.time();

@@ -11,6 +11,7 @@ add_library(granflow_io STATIC
   packing_cache.cc
   session_writer.cc
   session_reader.cc
+  xdmf_sidecar.cc
   dem_reference.cc
   dem_comparison.cc)
 target_include_directories(granflow_io PUBLIC ${CMAKE_SOURCE_DIR}/service)

@@ -1,0 +1,488 @@
+#include "io/xdmf_sidecar.hh"
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <limits>
+#include <vector>
+
+#include <H5Cpp.h>
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include "io/hdf5_errors.hh"
+#include "model/errors.hh"
+
+namespace granflow {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+/// Tensor6 component k (xx xy xz yy yz zz) is the session's stress component
+/// kTensor6FromSession[k] (session order xx yy zz yz xz xy).
+constexpr hsize_t kTensor6FromSession[6] = {0, 5, 4, 1, 3, 2};
+constexpr int kDeflateLevel = 1;
+
+/// Runs `f`; an H5::Exception becomes DataError "<path>: <what>: <cause>".
+template <class F>
+auto read_guard(const std::string& path, const std::string& what, F&& f) -> decltype(f()) {
+  try {
+    return hdf5_guard(path, what, std::forward<F>(f));
+  } catch (const OutputError& e) {
+    throw DataError(e.what());
+  }
+}
+
+/// An HDF5 C call's result; a negative one becomes H5::Exception (caught by the guards).
+template <class T>
+T checked(T result, const char* call) {
+  if (result < 0) throw H5::Exception(call, "failed");
+  return result;
+}
+
+std::vector<hsize_t> dims_of(const H5::DataSet& ds) {
+  H5::DataSpace space = ds.getSpace();
+  std::vector<hsize_t> dims(space.getSimpleExtentNdims());
+  space.getSimpleExtentDims(dims.data());
+  return dims;
+}
+
+/// What the sidecar needs of a session file.
+struct SessionLayout {
+  int nx = 0, ny = 0, nz = 0;    ///< cells
+  double h = 0, hy = 0;          ///< spacing in x and z, in y, d
+  double origin[3] = {0, 0, 0};  ///< x, y, z, d
+  std::vector<double> time;      ///< frame times, tau (the complete frames)
+  std::vector<hsize_t> phi_dims, velocity_dims, stress_dims, surface_dims;  ///< source extents
+  bool particles = false;
+  std::vector<double> snapshot_time;   ///< tau, complete snapshots
+  std::vector<hsize_t> present;        ///< particles present (rows 0 .. n-1) per snapshot
+  std::vector<hsize_t> position_dims, id_dims, diameter_dims;  ///< source extents
+  hsize_t cells() const { return hsize_t(nx) * ny * nz; }
+};
+
+H5::H5File open_session(const std::string& path) {
+  install_hdf5_error_handler();
+  if (!fs::is_regular_file(path)) throw DataError(fmt::format("{}: no such session file", path));
+  try {
+    return H5::H5File(path, H5F_ACC_RDONLY);
+  } catch (const H5::Exception&) {
+    // A live SWMR recording opens only for SWMR reading.
+    return read_guard(path, "opening the session file (not HDF5, or truncated?)",
+                      [&] { return H5::H5File(path, H5F_ACC_RDONLY | H5F_ACC_SWMR_READ); });
+  }
+}
+
+std::vector<double> read_doubles(const H5::DataSet& ds) {
+  const std::vector<hsize_t> dims = dims_of(ds);
+  std::vector<double> v(dims.empty() ? 0 : dims[0]);
+  if (!v.empty()) ds.read(v.data(), H5::PredType::NATIVE_DOUBLE);
+  return v;
+}
+
+SessionLayout read_layout(const H5::H5File& file, const std::string& path) {
+  SessionLayout s;
+  read_guard(path, "not a granflow session file (root attribute format)", [&] {
+    H5::Attribute format = file.openAttribute("format");
+    std::string value;
+    format.read(format.getStrType(), value);
+    if (value.find("granflow-session") != 0)
+      throw DataError(fmt::format("{}: not a granflow session file (format = \"{}\")", path, value));
+    int version = 0;
+    file.openAttribute("format_version").read(H5::PredType::NATIVE_INT, &version);
+    if (version < 1 || version > 2)
+      throw DataError(fmt::format("{}: session format_version {} (this granflow reads 1 and 2)", path, version));
+    return 0;
+  });
+  read_guard(path, "reading /grid", [&] {
+    H5::Group g = file.openGroup("/grid");
+    g.openAttribute("nx").read(H5::PredType::NATIVE_INT, &s.nx);
+    g.openAttribute("ny").read(H5::PredType::NATIVE_INT, &s.ny);
+    g.openAttribute("nz").read(H5::PredType::NATIVE_INT, &s.nz);
+    g.openAttribute("h").read(H5::PredType::NATIVE_DOUBLE, &s.h);
+    g.openAttribute("hy").read(H5::PredType::NATIVE_DOUBLE, &s.hy);
+    g.openAttribute("origin").read(H5::PredType::NATIVE_DOUBLE, s.origin);
+    return 0;
+  });
+  if (s.nx < 1 || s.ny < 1 || s.nz < 1 || !(s.h > 0) || !(s.hy > 0))
+    throw DataError(fmt::format("{}: bad /grid: {} x {} x {} cells, h = {}, hy = {}", path, s.nx, s.ny, s.nz, s.h, s.hy));
+  read_guard(path, "reading /frames", [&] {
+    s.time = read_doubles(file.openDataSet("/frames/time"));
+    const auto field = [&](const char* name, hsize_t components) {
+      std::vector<hsize_t> dims = dims_of(file.openDataSet(name));
+      std::vector<hsize_t> want{s.time.size(), hsize_t(s.nz), hsize_t(s.ny), hsize_t(s.nx)};
+      if (components) want.push_back(components);
+      bool ok = dims.size() == want.size() && dims[0] >= want[0];
+      for (size_t i = 1; ok && i < dims.size(); ++i) ok = dims[i] == want[i];
+      if (!ok)
+        throw DataError(fmt::format("{}: {} has shape [{}], expected [>= {}][{}]", path, name, fmt::join(dims, "]["),
+                                    want[0], fmt::join(want.begin() + 1, want.end(), "][")));
+      return dims;
+    };
+    s.phi_dims = field("/frames/phi", 0);
+    s.velocity_dims = field("/frames/velocity", 3);
+    s.stress_dims = field("/frames/stress", 6);
+    s.surface_dims = field("/frames/surface", 0);
+    return 0;
+  });
+  if (s.time.empty()) throw DataError(fmt::format("{}: the session has no frames", path));
+
+  s.particles = read_guard(path, "looking for /particles", [&] { return file.nameExists("/particles"); });
+  if (s.particles) {
+    read_guard(path, "reading /particles/all", [&] {
+      s.snapshot_time = read_doubles(file.openDataSet("/particles/all/position/time"));
+      const hsize_t snapshots = s.snapshot_time.size();
+      H5::DataSet position = file.openDataSet("/particles/all/position/value");
+      H5::DataSet id = file.openDataSet("/particles/all/id/value");
+      s.position_dims = dims_of(position);
+      s.id_dims = dims_of(id);
+      s.diameter_dims = dims_of(file.openDataSet("/particles/all/diameter/value"));
+      if (s.position_dims.size() != 3 || s.position_dims[2] != 3 || s.id_dims.size() != 2 ||
+          s.diameter_dims.size() != 2 || s.position_dims[0] < snapshots || s.id_dims[0] < snapshots ||
+          s.diameter_dims[0] < snapshots || s.id_dims[1] != s.position_dims[1] || s.diameter_dims[1] != s.id_dims[1])
+        throw DataError(fmt::format("{}: /particles/all value datasets do not match {} snapshots of the same rows",
+                                    path, snapshots));
+      // Present particles fill rows 0 .. n-1 of each snapshot (id -1 after them).
+      const hsize_t rows = s.id_dims[1];
+      std::vector<int64_t> ids(rows);
+      H5::DataSpace file_space = id.getSpace();
+      const H5::DataSpace mem(1, &rows);
+      for (hsize_t k = 0; k < snapshots; ++k) {
+        const hsize_t start[2] = {k, 0}, count[2] = {1, rows};
+        file_space.selectHyperslab(H5S_SELECT_SET, count, start);
+        if (rows) id.read(ids.data(), H5::PredType::NATIVE_INT64, mem, file_space);
+        hsize_t n = 0;
+        while (n < rows && ids[n] >= 0) ++n;
+        s.present.push_back(n);
+      }
+      return 0;
+    });
+  }
+  return s;
+}
+
+/// A hyperslab: start and count per dimension.
+struct Slab {
+  std::vector<hsize_t> start, count;
+};
+
+/// One mapping of a virtual dataset: `target` of the virtual dataset shows `source`
+/// of the source dataset (same number of elements, same shape but for 1-extents).
+struct VirtualMapping {
+  Slab target, source;
+};
+
+/// Creates the virtual dataset `name` of `dims` and `type` in `group`, made of
+/// `mappings` of the dataset `source_dataset` (extent `source_dims`) of the file
+/// `source_file` (relative to the directory of the file holding `group`). Rows no
+/// mapping covers read as `fill` (of `type`).
+void create_virtual(H5::Group& group, const std::string& name, const H5::PredType& type,
+                    const std::vector<hsize_t>& dims, const std::string& source_file,
+                    const std::string& source_dataset, const std::vector<hsize_t>& source_dims,
+                    const std::vector<VirtualMapping>& mappings, const void* fill) {
+  H5::DataSpace target(int(dims.size()), dims.data());
+  H5::DataSpace source(int(source_dims.size()), source_dims.data());
+  H5::DSetCreatPropList props;
+  props.setFillValue(type, fill);
+  for (const VirtualMapping& m : mappings) {
+    target.selectHyperslab(H5S_SELECT_SET, m.target.count.data(), m.target.start.data());
+    source.selectHyperslab(H5S_SELECT_SET, m.source.count.data(), m.source.start.data());
+    checked(H5Pset_virtual(props.getId(), target.getId(), source_file.c_str(), source_dataset.c_str(),
+                           source.getId()),
+            "H5Pset_virtual");
+  }
+  target.selectAll();
+  group.createDataSet(name, type, target, props);
+}
+
+/// A compressed dataset of one frame's values (`dims`, float32).
+void write_floats(H5::Group& group, const std::string& name, const std::vector<hsize_t>& dims,
+                  const std::vector<float>& values) {
+  H5::DataSpace space(int(dims.size()), dims.data());
+  H5::DSetCreatPropList props;
+  props.setChunk(int(dims.size()), dims.data());
+  props.setShuffle();
+  props.setDeflate(kDeflateLevel);
+  group.createDataSet(name, H5::PredType::IEEE_F32LE, space, props).write(values.data(), H5::PredType::NATIVE_FLOAT);
+}
+
+/// Reads frame `k` of a [T][nz][ny][nx][components] float dataset.
+void read_frame(const H5::DataSet& ds, const SessionLayout& s, hsize_t k, hsize_t components, std::vector<float>& out) {
+  const std::vector<hsize_t> start{k, 0, 0, 0, 0}, count{1, hsize_t(s.nz), hsize_t(s.ny), hsize_t(s.nx), components};
+  H5::DataSpace file_space = ds.getSpace();
+  file_space.selectHyperslab(H5S_SELECT_SET, count.data(), start.data());
+  out.resize(s.cells() * components);
+  const hsize_t n = out.size();
+  const H5::DataSpace mem(1, &n);
+  ds.read(out.data(), H5::PredType::NATIVE_FLOAT, mem, file_space);
+}
+
+/// A temporary file in `final_path`'s directory (created empty, closed), to be
+/// renamed to `final_path` by commit().
+std::string make_temporary(const fs::path& final_path) {
+  std::string pattern =
+      (final_path.parent_path() / ("." + final_path.filename().string() + ".tmp-XXXXXX")).string();
+  const int fd = ::mkstemp(pattern.data());
+  if (fd >= 0) ::fchmod(fd, 0644);  // mkstemp's 0600 would hide the sidecar from other users
+  if (fd < 0)
+    throw OutputError(fmt::format("{}: cannot create a file in {}: {}", final_path.string(),
+                                  final_path.parent_path().string(), std::strerror(errno)));
+  ::close(fd);
+  return pattern;
+}
+
+void fsync_path(const std::string& path, int flags, const std::string& what) {
+  const int fd = ::open(path.c_str(), flags);
+  if (fd < 0 || ::fsync(fd) != 0) {
+    const int err = errno;
+    if (fd >= 0) ::close(fd);
+    throw OutputError(fmt::format("{}: cannot sync {}: {}", path, what, std::strerror(err)));
+  }
+  ::close(fd);
+}
+
+/// fsync `temporary`, rename it to `final_path`, fsync the directory.
+void commit(const std::string& temporary, const fs::path& final_path) {
+  fsync_path(temporary, O_RDONLY, "the file");
+  if (std::rename(temporary.c_str(), final_path.c_str()) != 0) {
+    const int err = errno;
+    ::unlink(temporary.c_str());
+    throw OutputError(fmt::format("{}: cannot rename {} to it: {}", final_path.string(), temporary,
+                                  std::strerror(err)));
+  }
+  fsync_path(final_path.parent_path().string(), O_RDONLY | O_DIRECTORY, "its directory");
+}
+
+/// Removes the temporary file unless released (on any failure before commit).
+struct TemporaryGuard {
+  std::string path;
+  ~TemporaryGuard() {
+    if (!path.empty()) ::unlink(path.c_str());
+  }
+};
+
+/// Writes the companion (see the header) to `path`; `session_name` is the session
+/// file relative to the companion's directory.
+void write_companion(const std::string& path, const H5::H5File& session, const SessionLayout& s,
+                     const std::string& session_name, const std::string& session_path) {
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  const int64_t no_id = -1;
+  const hsize_t nz = s.nz, ny = s.ny, nx = s.nx;
+  H5::H5File out = hdf5_guard(path, "cannot create the XDMF companion", [&] { return H5::H5File(path, H5F_ACC_TRUNC); });
+  H5::DataSet velocity_ds, stress_ds;
+  read_guard(session_path, "reading /frames", [&] {
+    velocity_ds = session.openDataSet("/frames/velocity");
+    stress_ds = session.openDataSet("/frames/stress");
+    return 0;
+  });
+  std::vector<float> velocity, stress, speed(s.cells()), pressure(s.cells());
+  for (hsize_t k = 0; k < s.time.size(); ++k) {
+    read_guard(session_path, fmt::format("reading frame {}", k), [&] {
+      read_frame(velocity_ds, s, k, 3, velocity);
+      read_frame(stress_ds, s, k, 6, stress);
+      return 0;
+    });
+    for (hsize_t c = 0; c < s.cells(); ++c) {
+      const double vx = velocity[3 * c], vy = velocity[3 * c + 1], vz = velocity[3 * c + 2];
+      speed[c] = float(std::sqrt(vx * vx + vy * vy + vz * vz));
+      pressure[c] = float(-(double(stress[6 * c]) + stress[6 * c + 1] + stress[6 * c + 2]) / 3.0);
+    }
+    hdf5_guard(path, fmt::format("writing frame {} of the XDMF companion", k), [&] {
+      H5::Group g = out.createGroup(fmt::format("/frame_{}", k));
+      const std::vector<hsize_t> scalar{nz, ny, nx};
+      const VirtualMapping whole{{{0, 0, 0}, scalar}, {{k, 0, 0, 0}, {1, nz, ny, nx}}};
+      create_virtual(g, "phi", H5::PredType::IEEE_F32LE, scalar, session_name, "/frames/phi", s.phi_dims, {whole}, &nan);
+      create_virtual(g, "surface", H5::PredType::IEEE_F32LE, scalar, session_name, "/frames/surface", s.surface_dims,
+                     {whole}, &nan);
+      const VirtualMapping vectors{{{0, 0, 0, 0}, {nz, ny, nx, 3}}, {{k, 0, 0, 0, 0}, {1, nz, ny, nx, 3}}};
+      create_virtual(g, "velocity", H5::PredType::IEEE_F32LE, {nz, ny, nx, 3}, session_name, "/frames/velocity",
+                     s.velocity_dims, {vectors}, &nan);
+      std::vector<VirtualMapping> tensor;
+      for (hsize_t q = 0; q < 6; ++q)
+        tensor.push_back({{{0, 0, 0, q}, {nz, ny, nx, 1}}, {{k, 0, 0, 0, kTensor6FromSession[q]}, {1, nz, ny, nx, 1}}});
+      create_virtual(g, "stress", H5::PredType::IEEE_F32LE, {nz, ny, nx, 6}, session_name, "/frames/stress",
+                     s.stress_dims, tensor, &nan);
+      write_floats(g, "speed", scalar, speed);
+      write_floats(g, "pressure", scalar, pressure);
+      return 0;
+    });
+  }
+  if (!s.particles) return;
+  hdf5_guard(path, "writing the particle snapshots of the XDMF companion", [&] {
+    // Vertex numbers 0 .. Nmax-1: each snapshot's Polyvertex connectivity is its first n.
+    const hsize_t rows = s.id_dims[1];
+    std::vector<int64_t> numbers(rows);
+    for (hsize_t i = 0; i < rows; ++i) numbers[i] = int64_t(i);
+    {
+      H5::DataSpace space(1, &rows);
+      H5::DSetCreatPropList props;
+      const hsize_t chunk = std::max<hsize_t>(1, std::min<hsize_t>(rows, 1 << 16));
+      props.setChunk(1, &chunk);
+      props.setDeflate(kDeflateLevel);
+      out.createDataSet("/vertex_numbers", H5::PredType::STD_I64LE, space, props)
+          .write(numbers.data(), H5::PredType::NATIVE_INT64);
+    }
+    for (hsize_t k = 0; k < s.snapshot_time.size(); ++k) {
+      const hsize_t n = s.present[k];
+      if (n == 0) continue;  // not listed in the XDMF file (no empty grids)
+      H5::Group g = out.createGroup(fmt::format("/snapshot_{}", k));
+      create_virtual(g, "position", H5::PredType::IEEE_F32LE, {n, 3}, session_name, "/particles/all/position/value",
+                     s.position_dims, {{{{0, 0}, {n, 3}}, {{k, 0, 0}, {1, n, 3}}}}, &nan);
+      create_virtual(g, "id", H5::PredType::STD_I64LE, {n}, session_name, "/particles/all/id/value", s.id_dims,
+                     {{{{0}, {n}}, {{k, 0}, {1, n}}}}, &no_id);
+      create_virtual(g, "diameter", H5::PredType::IEEE_F32LE, {n}, session_name, "/particles/all/diameter/value",
+                     s.diameter_dims, {{{{0}, {n}}, {{k, 0}, {1, n}}}}, &nan);
+      create_virtual(g, "vertices", H5::PredType::STD_I64LE, {n}, ".", "/vertex_numbers", {rows},
+                     {{{{0}, {n}}, {{0}, {n}}}}, &no_id);
+    }
+    return 0;
+  });
+  hdf5_guard(path, "cannot close the XDMF companion", [&] {
+    out.close();
+    return 0;
+  });
+}
+
+/// `<DataItem>` naming `dataset` of the companion.
+std::string data_item(const std::string& companion, const std::string& dataset, const std::string& dims,
+                      const char* number_type = "Float", int precision = 4) {
+  return fmt::format(R"(<DataItem Dimensions="{}" NumberType="{}" Precision="{}" Format="HDF">{}:{}</DataItem>)", dims,
+                     number_type, precision, companion, dataset);
+}
+
+/// XML-escapes a file name for element text.
+std::string xml_text(const std::string& text) {
+  std::string out;
+  for (char c : text) {
+    if (c == '&') out += "&amp;";
+    else if (c == '<') out += "&lt;";
+    else if (c == '>') out += "&gt;";
+    else out += c;
+  }
+  return out;
+}
+
+std::string xdmf_text(const SessionLayout& s, const std::string& companion_name) {
+  const std::string c = xml_text(companion_name);
+  const std::string cells = fmt::format("{} {} {}", s.nz, s.ny, s.nx);
+  std::string x;
+  x += "<?xml version=\"1.0\" ?>\n";
+  x += "<!-- XDMF sidecar of a granflow session: open this file in ParaView (docs/session.md). -->\n";
+  x += "<Xdmf Version=\"3.0\">\n<Domain>\n";
+  x += "<Grid Name=\"fields\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
+  for (size_t k = 0; k < s.time.size(); ++k) {
+    const std::string f = fmt::format("/frame_{}/", k);
+    x += fmt::format("<Grid Name=\"frame {}\" GridType=\"Uniform\">\n<Time Value=\"{}\"/>\n", k, s.time[k]);
+    // Node counts and origin / spacing in z y x order.
+    x += fmt::format("<Topology TopologyType=\"3DCoRectMesh\" Dimensions=\"{} {} {}\"/>\n", s.nz + 1, s.ny + 1,
+                     s.nx + 1);
+    x += fmt::format(
+        "<Geometry GeometryType=\"ORIGIN_DXDYDZ\">\n<DataItem Dimensions=\"3\" Format=\"XML\">{} {} {}</DataItem>\n"
+        "<DataItem Dimensions=\"3\" Format=\"XML\">{} {} {}</DataItem>\n</Geometry>\n",
+        s.origin[2], s.origin[1], s.origin[0], s.h, s.hy, s.h);
+    const auto attribute = [&](const char* name, const char* type, const std::string& dims) {
+      x += fmt::format("<Attribute Name=\"{}\" AttributeType=\"{}\" Center=\"Cell\">\n{}\n</Attribute>\n", name, type,
+                       data_item(c, f + name, dims));
+    };
+    attribute("phi", "Scalar", cells);
+    attribute("speed", "Scalar", cells);
+    attribute("velocity", "Vector", cells + " 3");
+    attribute("pressure", "Scalar", cells);
+    attribute("stress", "Tensor6", cells + " 6");
+    attribute("surface", "Scalar", cells);
+    x += "</Grid>\n";
+  }
+  x += "</Grid>\n";
+  if (s.particles) {
+    x += "<Grid Name=\"particles\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
+    for (size_t k = 0; k < s.snapshot_time.size(); ++k) {
+      const hsize_t n = s.present[k];
+      if (n == 0) continue;
+      const std::string p = fmt::format("/snapshot_{}/", k);
+      x += fmt::format("<Grid Name=\"snapshot {}\" GridType=\"Uniform\">\n<Time Value=\"{}\"/>\n", k,
+                       s.snapshot_time[k]);
+      x += fmt::format("<Topology TopologyType=\"Polyvertex\" NumberOfElements=\"{}\" NodesPerElement=\"1\">\n{}\n"
+                       "</Topology>\n",
+                       n, data_item(c, p + "vertices", fmt::format("{}", n), "Int", 8));
+      x += fmt::format("<Geometry GeometryType=\"XYZ\">\n{}\n</Geometry>\n",
+                       data_item(c, p + "position", fmt::format("{} 3", n)));
+      x += fmt::format("<Attribute Name=\"id\" AttributeType=\"Scalar\" Center=\"Node\">\n{}\n</Attribute>\n",
+                       data_item(c, p + "id", fmt::format("{}", n), "Int", 8));
+      x += fmt::format("<Attribute Name=\"diameter\" AttributeType=\"Scalar\" Center=\"Node\">\n{}\n</Attribute>\n",
+                       data_item(c, p + "diameter", fmt::format("{}", n)));
+      x += "</Grid>\n";
+    }
+    x += "</Grid>\n";
+  }
+  x += "</Domain>\n</Xdmf>\n";
+  return x;
+}
+
+void write_text(const std::string& path, const std::string& text, const std::string& final_path) {
+  const int fd = ::open(path.c_str(), O_WRONLY | O_TRUNC);
+  size_t done = 0;
+  while (fd >= 0 && done < text.size()) {
+    const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) break;
+    done += size_t(n);
+  }
+  const int err = errno;
+  if (fd >= 0) ::close(fd);
+  if (done < text.size()) throw OutputError(fmt::format("{}: cannot write: {}", final_path, std::strerror(err)));
+}
+
+/// Same file (or the same path once made absolute)?
+bool same_file(const fs::path& a, const fs::path& b) {
+  std::error_code ec;
+  if (fs::exists(a, ec) && fs::exists(b, ec)) return fs::equivalent(a, b, ec);
+  return fs::absolute(a).lexically_normal() == fs::absolute(b).lexically_normal();
+}
+
+}  // namespace
+
+std::string default_xdmf_path(const std::string& h5_path) {
+  return fs::path(h5_path).replace_extension(".xdmf").string();
+}
+
+XdmfSidecar write_xdmf_sidecar(const std::string& h5_path, const std::string& xdmf_path_in) {
+  const std::string xdmf_path = xdmf_path_in.empty() ? default_xdmf_path(h5_path) : xdmf_path_in;
+  const fs::path xdmf = fs::absolute(xdmf_path);
+  const fs::path companion = fs::path(xdmf.string() + ".h5");
+  if (same_file(xdmf, h5_path) || same_file(companion, h5_path))
+    throw UsageError(fmt::format("{}: the sidecar would overwrite the session file itself", xdmf_path));
+
+  const H5::H5File session = open_session(h5_path);
+  const SessionLayout layout = read_layout(session, h5_path);
+
+  std::error_code ec;
+  const fs::path dir = xdmf.parent_path();
+  if (!fs::is_directory(dir, ec)) throw OutputError(fmt::format("{}: no such directory {}", xdmf_path, dir.string()));
+  fs::path session_name = fs::relative(fs::absolute(h5_path), dir, ec);
+  if (ec || session_name.empty()) session_name = fs::absolute(h5_path);
+
+  TemporaryGuard companion_tmp{make_temporary(companion)};
+  write_companion(companion_tmp.path, session, layout, session_name.string(), h5_path);
+  TemporaryGuard xdmf_tmp{make_temporary(xdmf)};
+  write_text(xdmf_tmp.path, xdmf_text(layout, companion.filename().string()), xdmf_path);
+  commit(companion_tmp.path, companion);
+  companion_tmp.path.clear();
+  commit(xdmf_tmp.path, xdmf);
+  xdmf_tmp.path.clear();
+
+  XdmfSidecar out;
+  out.xdmf_path = xdmf_path;
+  out.companion_path = xdmf_path + ".h5";
+  out.frames = long(layout.time.size());
+  for (hsize_t n : layout.present) out.snapshots += n > 0;
+  out.bytes = fs::file_size(xdmf, ec) + fs::file_size(companion, ec);
+  return out;
+}
+
+}  // namespace granflow

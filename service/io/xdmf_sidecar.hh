@@ -1,0 +1,52 @@
+// XDMF sidecar of a session file, so ParaView opens a recorded session in one
+// step (docs/session.md, "Opening in ParaView").
+//
+// Two files are written beside each other (SESSION.xdmf and SESSION.xdmf.h5 by
+// default, next to SESSION.h5); the session file itself is only read (it may
+// be a live or just-closed recording):
+//   SESSION.xdmf     XDMF 3 text: a temporal collection of 3DCoRectMesh grids,
+//                    one per frame (Time = /frames/time), with cell attributes
+//                    phi, speed, velocity (Vector), pressure, stress (Tensor6),
+//                    surface; and, when the session has /particles, a temporal
+//                    collection of Polyvertex grids, one per snapshot with
+//                    particles, with node attributes id and diameter.
+//   SESSION.xdmf.h5  HDF5 companion: per frame, HDF5 virtual datasets mapping
+//                    the session's frame slice of phi, velocity, surface and
+//                    stress (reordered to XDMF's Tensor6 order xx xy xz yy yz
+//                    zz) without copying them, and the derived speed |v|
+//                    (sqrt(g d)) and pressure -(sxx+syy+szz)/3 (m g/d^2) as
+//                    real data; per snapshot, virtual datasets of the rows
+//                    present (so no reader meets the NaN rows).
+// Each XDMF item is then a plain dataset: the XDMF readers of ParaView 5.11
+// (XDMF Reader, Xdmf3 Reader S/T) all read it, while hyperslabs and functions
+// inside XDMF are read inconsistently by them.
+//
+// Both files are written atomically: a temporary file in the target directory,
+// fsync, rename (the companion first, so an XDMF file never names a partial one).
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+namespace granflow {
+
+/// What write_xdmf_sidecar wrote.
+struct XdmfSidecar {
+  std::string xdmf_path;       ///< the XDMF file
+  std::string companion_path;  ///< the HDF5 companion it reads
+  long frames = 0;             ///< field frames (grids of the temporal collection)
+  long snapshots = 0;          ///< particle snapshots listed (those with particles)
+  std::uintmax_t bytes = 0;    ///< size of both files together, bytes
+};
+
+/// The default sidecar of a session: SESSION.h5 -> SESSION.xdmf (same directory).
+std::string default_xdmf_path(const std::string& h5_path);
+
+/// Reads the session `h5_path` (layout docs/session.md, format_version 1 or 2)
+/// and writes its sidecar to `xdmf_path` (default_xdmf_path if empty) and the
+/// companion beside it (xdmf_path + ".h5"). Throws DataError if `h5_path` is not
+/// a readable granflow session (not HDF5, truncated, missing datasets, no
+/// frames), OutputError if the sidecar cannot be written.
+XdmfSidecar write_xdmf_sidecar(const std::string& h5_path, const std::string& xdmf_path = "");
+
+}  // namespace granflow
