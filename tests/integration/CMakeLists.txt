@@ -1,12 +1,20 @@
 # Integration tests: the real granflow binary as a child process.
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 
+# ParaView's pvpython (Debian's paraview + python3-paraview) loads the XDMF
+# sidecar in xdmf_test.cc; without it that test fails and says so.
+find_program(PVPYTHON_EXECUTABLE pvpython)
+if(NOT PVPYTHON_EXECUTABLE)
+  message(WARNING "pvpython not found: the XDMF reader test will fail (deploy/install-deps.sh installs paraview)")
+  set(PVPYTHON_EXECUTABLE "")
+endif()
 add_executable(granflow_integration_tests cli_test.cc coupled_run_test.cc compare_test.cc plot_test.cc
-  hostile_inputs_test.cc)
+  hostile_inputs_test.cc xdmf_test.cc)
 target_compile_definitions(granflow_integration_tests PRIVATE
   GRANFLOW_BIN="$<TARGET_FILE:granflow>"
   GRANFLOW_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
-  PYTHON3="${Python3_EXECUTABLE}")
+  PYTHON3="${Python3_EXECUTABLE}"
+  PVPYTHON="${PVPYTHON_EXECUTABLE}")
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 target_link_libraries(granflow_integration_tests PRIVATE granflow_io granflow_test_support GTest::gtest_main
