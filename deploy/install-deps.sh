@@ -15,6 +15,7 @@ packages=(
   python3
   libfastrtps-dev libfastcdr-dev fastddsgen default-jre-headless
   iproute2 util-linux
+  paraview python3-paraview python3-h5py   # tests: ParaView's XDMF readers load the session sidecar (~130 MB download, ~700 MB installed)
   python3-matplotlib lammps   # benchmarks only: tests/bench/sweep_runtime_error.py (plot; --lammps)
 )
 

@@ -274,7 +274,13 @@ void write_companion(const std::string& path, const H5::H5File& session, const S
   const float nan = std::numeric_limits<float>::quiet_NaN();
   const int64_t no_id = -1;
   const hsize_t nz = s.nz, ny = s.ny, nx = s.nx;
-  H5::H5File out = hdf5_guard(path, "cannot create the XDMF companion", [&] { return H5::H5File(path, H5F_ACC_TRUNC); });
+  H5::H5File out = hdf5_guard(path, "cannot create the XDMF companion", [&] {
+    // HDF5 1.10 format (virtual datasets need it anyway): compact headers and
+    // single-chunk indexes keep the thousands of small datasets small.
+    H5::FileAccPropList access;
+    access.setLibverBounds(H5F_LIBVER_V110, H5F_LIBVER_V110);
+    return H5::H5File(path, H5F_ACC_TRUNC, H5::FileCreatPropList::DEFAULT, access);
+  });
   H5::DataSet velocity_ds, stress_ds;
   read_guard(session_path, "reading /frames", [&] {
     velocity_ds = session.openDataSet("/frames/velocity");
