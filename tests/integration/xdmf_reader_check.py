@@ -1,12 +1,12 @@
 # Loads a session's XDMF sidecar in ParaView's real XDMF readers and checks what
 # they give against the session's HDF5 datasets read with h5py.
 #   pvpython xdmf_reader_check.py SESSION.xdmf SESSION.h5
-# Readers: "XDMF Reader" (vtkXdmfReader, Xdmf 2 library) and "Xdmf3 Reader S"
-# (vtkXdmf3Reader). Per reader: the time steps (frame times and particle snapshot
+# Readers: "XDMF Reader" (vtkXdmfReader, Xdmf 2 library), "Xdmf3 Reader S" and
+# "Xdmf3 Reader T" (vtkXdmf3Reader, spatial / top-level partitioning). Per reader: the time steps (frame times and particle snapshot
 # times), the grid's node dimensions, spacing and origin, at frame 1 and the last
 # frame the cell values phi, velocity, speed, stress (a symmetric 3x3 or Tensor6
 # xx xy xz yy yz zz), pressure and surface at a few cells (cell 0, the last, the
-# fastest, the most compressed), and per particle snapshot the count, the ids and
+# fastest, the most compressed, 4 random ones), and per particle snapshot the count, the ids and
 # positions of a few rows and that no point is NaN. Prints one line per check
 # group; exits 1 at the first mismatch.
 import sys
@@ -61,6 +61,7 @@ def blocks(reader, t):
 readers = {
     "XDMF Reader": lambda: simple.XDMFReader(FileNames=[xdmf]),
     "Xdmf3 Reader S": lambda: simple.Xdmf3ReaderS(FileName=[xdmf]),
+    "Xdmf3 Reader T": lambda: simple.Xdmf3ReaderT(FileName=[xdmf]),
 }
 for name, make in readers.items():
     r = make()
@@ -82,7 +83,8 @@ for name, make in readers.items():
         v = vel[k].reshape(-1, 3).astype(np.float64)
         s = stress[k].reshape(-1, 6).astype(np.float64)
         pressure = -(s[:, 0] + s[:, 1] + s[:, 2]) / 3
-        cells = sorted({0, nx * ny * nz - 1, int(np.argmax((v ** 2).sum(1))), int(np.argmax(pressure))})
+        cells = sorted({0, nx * ny * nz - 1, int(np.argmax((v ** 2).sum(1))), int(np.argmax(pressure))} |
+                       set(np.random.default_rng(k).choice(nx * ny * nz, 4, replace=False).tolist()))
         for c in cells:
             i, j, kk = c % nx, (c // nx) % ny, c // (nx * ny)
             close(np.asarray(cd["phi"])[c], phi[k, kk, j, i], f"{name}: phi frame {k} cell {c}")

@@ -54,9 +54,10 @@ class Xdmf : public testing::Test {
   static void SetUpTestSuite() {
     tmp_ = new test::TempDir;
     session_ = tmp_->file("w40.h5");
-    // Coupled, with particles; snapshot times (0, 0.4, 0.8, 1) not all frame times.
+    // Coupled, with particles; snapshot times (0, 0.4, 0.8, 1) not all frame times;
+    // two y layers, so the grid is 16 x 2 x 20 cells (a 3-D cell order to get right).
     const auto r = granflow({"run", kW40, "--duration", "1", "--frame-every", "0.25", "--particles-every", "0.4",
-                             "--quiet", "--out", session_});
+                             "--set", "grid.y_layers=2", "--quiet", "--out", session_});
     ASSERT_EQ(r.exit_code, 0) << r.err;
   }
   static void TearDownTestSuite() { delete tmp_; }
@@ -80,6 +81,8 @@ TEST_F(Xdmf, RunWritesTheSidecarAndParaViewReadsIt) {
   EXPECT_NE(r.out.find("OK"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("XDMF Reader: 7 time steps"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("Xdmf3 Reader S: 7 time steps"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("Xdmf3 Reader T: 7 time steps"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("dims (17, 3, 21)"), std::string::npos) << r.out;
 }
 
 TEST_F(Xdmf, CommandWritesElsewhereWithoutTouchingTheSession) {
