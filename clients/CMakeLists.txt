@@ -1,2 +1,4 @@
-# Clients of a running granflowd (DESIGN.md §1): granctl, the operator's tool.
+# Clients of a running granflowd (DESIGN.md §1): granctl, the operator's tool;
+# granreplay, which replays recorded sessions onto the same topics.
 add_subdirectory(granctl)
+add_subdirectory(granreplay)

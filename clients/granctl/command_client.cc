@@ -44,44 +44,67 @@ std::uint64_t fresh_seq() {
           .count());
 }
 
-CommandOutcome send_command(dds::Participant& participant, const granflow::BoundaryCommand& command,
-                            const Deadline& deadline) {
-  CommandOutcome outcome;
+namespace {
+
+/// The topics and the responder's name of a command type.
+struct Protocol {
+  dds::TopicKind command, ack;
+  const char* responder;  ///< "daemon" or "granreplay", in messages
+};
+
+template <class Command, class Ack>
+Outcome<Command, Ack> send(dds::Participant& participant, const Command& command, const Deadline& deadline,
+                           const Protocol& protocol) {
+  Outcome<Command, Ack> outcome;
   outcome.command = command;
   const auto start = Clock::now();
   // Acks first: the reader exists (and is announced) before the command can be sent.
-  fdds::DataReader* acks = participant.create_reader(command.unit(), dds::TopicKind::ack);
-  fdds::DataWriter* commands = participant.create_writer(command.unit(), dds::TopicKind::command);
+  fdds::DataReader* acks = participant.create_reader(command.unit(), protocol.ack);
+  fdds::DataWriter* commands = participant.create_writer(command.unit(), protocol.command);
 
   if (!wait_for_daemon(*commands, *acks, deadline, outcome.detail)) {
-    outcome.result = CommandOutcome::Result::no_daemon;
-    outcome.detail = fmt::format("no daemon of unit '{}' on domain {} within the timeout ({})", command.unit(),
-                                 participant.domain(), outcome.detail);
+    outcome.result = CommandResult::no_daemon;
+    outcome.detail = fmt::format("no {} of unit '{}' on domain {} within the timeout ({})", protocol.responder,
+                                 command.unit(), participant.domain(), outcome.detail);
     return outcome;
   }
   outcome.match_seconds = seconds_since(start);
 
-  granflow::BoundaryCommand to_send = command;
+  Command to_send = command;
   const auto sent = Clock::now();
   if (!commands->write(&to_send)) throw std::runtime_error("DDS: writing the command failed");
 
-  granflow::CommandAck ack;
+  Ack ack;
   fdds::SampleInfo info;
   for (;;) {
     while (acks->take_next_sample(&ack, &info) == ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data || ack.source() != command.source() || ack.seq() != command.seq()) continue;
       outcome.round_trip_seconds = seconds_since(sent);
       outcome.ack = ack;
-      outcome.result = ack.accepted() ? CommandOutcome::Result::accepted : CommandOutcome::Result::rejected;
+      outcome.result = ack.accepted() ? CommandResult::accepted : CommandResult::rejected;
       return outcome;
     }
     if (deadline.expired()) break;
     acks->wait_for_unread_message(eprosima::fastrtps::Duration_t(static_cast<long double>(std::min(deadline.remaining(), 0.5))));
   }
-  outcome.result = CommandOutcome::Result::no_answer;
-  outcome.detail = fmt::format("the daemon of unit '{}' did not acknowledge seq {} within the timeout",
+  outcome.result = CommandResult::no_answer;
+  outcome.detail = fmt::format("the {} of unit '{}' did not acknowledge seq {} within the timeout", protocol.responder,
                                command.unit(), command.seq());
   return outcome;
+}
+
+}  // namespace
+
+CommandOutcome send_command(dds::Participant& participant, const granflow::BoundaryCommand& command,
+                            const Deadline& deadline) {
+  return send<granflow::BoundaryCommand, granflow::CommandAck>(
+      participant, command, deadline, {dds::TopicKind::command, dds::TopicKind::ack, "daemon"});
+}
+
+ReplayOutcome send_command(dds::Participant& participant, const granflow::ReplayCommand& command,
+                           const Deadline& deadline) {
+  return send<granflow::ReplayCommand, granflow::ReplayAck>(
+      participant, command, deadline, {dds::TopicKind::replay_command, dds::TopicKind::replay_ack, "granreplay"});
 }
 
 }  // namespace granflow::granctl

@@ -21,6 +21,10 @@ std::string action_name(Action a) {
     case Action::state: return "state";
     case Action::status: return "status";
     case Action::watch: return "watch";
+    case Action::replay_pause: return "replay pause";
+    case Action::replay_resume: return "replay resume";
+    case Action::replay_step: return "replay step";
+    case Action::replay_seek: return "replay seek";
   }
   return "";
 }
@@ -61,6 +65,14 @@ void add_command_line(CLI::App& app, GranctlOptions& o) {
   app.add_subcommand("state", "print the daemon's last BoundaryState");
   app.add_subcommand("status", "print the daemon's last Status");
 
+  CLI::App* replay = app.add_subcommand("replay", "control a running granreplay of the unit (docs/granreplay.md)");
+  replay->require_subcommand(1);
+  replay->add_subcommand("pause", "stop publishing new samples");
+  replay->add_subcommand("resume", "continue at the recorded timing");
+  replay->add_subcommand("step", "publish exactly the next frame, then stay paused");
+  CLI::App* seek = replay->add_subcommand("seek", "jump to the first frame at or after a sim time (pause state kept)");
+  seek->add_option("time", o.seek_time, "sim time, tau")->required();
+
   CLI::App* watch = app.add_subcommand("watch", "live heat map of the x-z slice (y-averaged) with a status line");
   const std::map<std::string, WatchField> fields{
       {"phi", WatchField::phi}, {"speed", WatchField::speed}, {"pressure", WatchField::pressure}};
@@ -94,6 +106,11 @@ void finish_options(const CLI::App& app, GranctlOptions& o) {
     o.action = Action::status;
   else if (app.get_subcommand("watch")->parsed())
     o.action = Action::watch;
+  else if (const CLI::App* replay = app.get_subcommand("replay"); replay->parsed())
+    o.action = replay->get_subcommand("pause")->parsed()    ? Action::replay_pause
+               : replay->get_subcommand("resume")->parsed() ? Action::replay_resume
+               : replay->get_subcommand("step")->parsed()   ? Action::replay_step
+                                                            : Action::replay_seek;
   else
     throw UsageError("no command given (run granctl --help)");
 
@@ -105,6 +122,8 @@ void finish_options(const CLI::App& app, GranctlOptions& o) {
   }
   if (!(std::isfinite(o.timeout) && o.timeout > 0 && o.timeout <= 86400))
     throw UsageError(fmt::format("--timeout {}: must be a number of seconds in (0, 86400]", o.timeout));
+  if (o.action == Action::replay_seek && !std::isfinite(o.seek_time))
+    throw UsageError(fmt::format("replay seek {}: must be a finite sim time in tau", o.seek_time));
   if (o.frames && *o.frames < 1) throw UsageError(fmt::format("--frames {}: must be at least 1", *o.frames));
   // Speeds and widths are checked by the daemon, which alone knows the scene
   // (plate range, container width): granctl sends any number it could parse.

@@ -19,6 +19,10 @@ enum class Action {
   state,          ///< print the last BoundaryState (transient-local)
   status,         ///< print the last Status (transient-local)
   watch,          ///< live heat map of the FieldFrames
+  replay_pause,   ///< ReplayCommand REPLAY_PAUSE to granreplay
+  replay_resume,  ///< ReplayCommand REPLAY_RESUME
+  replay_step,    ///< ReplayCommand REPLAY_STEP: exactly one frame
+  replay_seek,    ///< ReplayCommand REPLAY_SEEK to seek_time
 };
 
 /// The quantity `watch` draws, per x-z cell averaged over y.
@@ -46,14 +50,23 @@ struct GranctlOptions {
   Action action = Action::state;
   double orifice_width = 0;  ///< d; 0 = keep the daemon's current width
   double push_speed = 0;     ///< sqrt(g d), + is up
+  double seek_time = 0;      ///< replay seek: sim time, tau
 
   WatchField field = WatchField::phi;
   std::optional<int> frames;  ///< watch: print this many frames and exit
   Colors colors = Colors::automatic;
 };
 
-/// True for the actions that send a BoundaryCommand.
-inline bool is_command(Action a) { return a != Action::state && a != Action::status && a != Action::watch; }
+/// True for the actions that send a ReplayCommand (to granreplay).
+inline bool is_replay_command(Action a) {
+  return a == Action::replay_pause || a == Action::replay_resume || a == Action::replay_step ||
+         a == Action::replay_seek;
+}
+
+/// True for the actions that send a BoundaryCommand (to granflowd).
+inline bool is_command(Action a) {
+  return a != Action::state && a != Action::status && a != Action::watch && !is_replay_command(a);
+}
 
 /// The command's name as an operator types it, e.g. "orifice open", "push".
 std::string action_name(Action a);

@@ -5,9 +5,11 @@
 //   build/bin/granctl push --speed 0.05        # plate up at 0.05 sqrt(g d)
 //   build/bin/granctl --json state             # the applied boundary state, one JSON object
 //   build/bin/granctl watch --field speed      # live heat map; Ctrl-C ends it
+//   build/bin/granctl replay seek 12.5         # a running granreplay jumps to t = 12.5 tau
 //
-// Exit codes: 0 accepted (or printed), 1 rejected by the daemon (reason
-// printed), 69 no daemon of the unit matched or answered within --timeout,
+// Exit codes: 0 accepted (or printed), 1 rejected by the daemon or
+// granreplay (reason printed), 69 no daemon (granreplay for `replay`) of the
+// unit matched or answered within --timeout,
 // 64 bad command line, 78 bad --dds-config, 70 anything else. docs/granctl.md.
 #include <cstdio>
 #include <exception>
@@ -47,6 +49,22 @@ granflow::BoundaryCommand command_for(const GranctlOptions& o) {
   return c;
 }
 
+granflow::ReplayCommand replay_command_for(const GranctlOptions& o) {
+  granflow::ReplayCommand c;
+  c.unit(o.unit);
+  c.source(command_source());
+  c.seq(fresh_seq());
+  c.seek_time(0);
+  switch (o.action) {
+    case Action::replay_pause: c.kind(granflow::REPLAY_PAUSE); break;
+    case Action::replay_resume: c.kind(granflow::REPLAY_RESUME); break;
+    case Action::replay_step: c.kind(granflow::REPLAY_STEP); break;
+    case Action::replay_seek: c.kind(granflow::REPLAY_SEEK); c.seek_time(o.seek_time); break;
+    default: throw std::logic_error("not a replay command: " + action_name(o.action));
+  }
+  return c;
+}
+
 void print(const std::string& text) {
   std::fwrite(text.data(), 1, text.size(), stdout);
   std::fflush(stdout);
@@ -73,16 +91,22 @@ int print_last(granflow::dds::Participant& participant, const GranctlOptions& o,
   return 69;
 }
 
+/// Prints the outcome of a command (JSON, or text: on stderr when unanswered); its exit code.
+template <class Outcome>
+int report_outcome(const GranctlOptions& o, const Outcome& outcome) {
+  if (o.json) print(outcome_json(outcome));
+  else if (exit_code(outcome) == 69) std::fputs(("granctl: " + outcome_text(outcome)).c_str(), stderr);
+  else print(outcome_text(outcome));
+  return exit_code(outcome);
+}
+
 int run(const GranctlOptions& o) {
   route_dds_log_to_stderr();
   const auto participant = open_participant(o);
-  if (is_command(o.action)) {
-    const CommandOutcome outcome = send_command(*participant, command_for(o), Deadline(o.timeout));
-    if (o.json) print(outcome_json(outcome));
-    else if (exit_code(outcome) == 69) std::fputs(("granctl: " + outcome_text(outcome)).c_str(), stderr);
-    else print(outcome_text(outcome));
-    return exit_code(outcome);
-  }
+  if (is_command(o.action))
+    return report_outcome(o, send_command(*participant, command_for(o), Deadline(o.timeout)));
+  if (is_replay_command(o.action))
+    return report_outcome(o, send_command(*participant, replay_command_for(o), Deadline(o.timeout)));
   switch (o.action) {
     case Action::state:
       return print_last<granflow::BoundaryState>(*participant, o, granflow::dds::TopicKind::state, state_text,

@@ -9,8 +9,8 @@
 
 namespace granflow::granctl {
 
-int exit_code(const CommandOutcome& outcome) {
-  switch (outcome.result) {
+int exit_code(CommandResult result) {
+  switch (result) {
     case CommandOutcome::Result::accepted: return 0;
     case CommandOutcome::Result::rejected: return 1;
     case CommandOutcome::Result::no_daemon:
@@ -19,7 +19,7 @@ int exit_code(const CommandOutcome& outcome) {
   return 70;
 }
 
-std::string result_name(CommandOutcome::Result result) {
+std::string result_name(CommandResult result) {
   switch (result) {
     case CommandOutcome::Result::accepted: return "accepted";
     case CommandOutcome::Result::rejected: return "rejected";
@@ -51,33 +51,66 @@ std::string describe(const granflow::BoundaryCommand& c) {
   return dds::kind_name(c.kind());
 }
 
-std::string outcome_text(const CommandOutcome& o) {
+std::string describe(const granflow::ReplayCommand& c) {
+  switch (c.kind()) {
+    case granflow::REPLAY_PAUSE: return "replay pause";
+    case granflow::REPLAY_RESUME: return "replay resume";
+    case granflow::REPLAY_STEP: return "replay step";
+    case granflow::REPLAY_SEEK: return fmt::format("replay seek {}", c.seek_time());
+  }
+  return fmt::format("replay unknown({})", static_cast<int>(c.kind()));
+}
+
+namespace {
+
+std::string kind_of(const granflow::BoundaryCommand& c) { return dds::kind_name(c.kind()); }
+std::string kind_of(const granflow::ReplayCommand& c) {
+  switch (c.kind()) {
+    case granflow::REPLAY_PAUSE: return "replay_pause";
+    case granflow::REPLAY_RESUME: return "replay_resume";
+    case granflow::REPLAY_STEP: return "replay_step";
+    case granflow::REPLAY_SEEK: return "replay_seek";
+  }
+  return fmt::format("unknown({})", static_cast<int>(c.kind()));
+}
+
+/// The members only one kind of command has.
+void add_arguments(JsonObject& j, const granflow::BoundaryCommand& c) {
+  if (c.kind() == granflow::SET_PUSH_SPEED) j.add("push_speed", c.push_speed());
+  if (c.kind() == granflow::ORIFICE_OPEN) j.add("orifice_width", c.orifice_width());
+}
+void add_arguments(JsonObject& j, const granflow::ReplayCommand& c) {
+  if (c.kind() == granflow::REPLAY_SEEK) j.add("seek_time", c.seek_time());
+}
+
+template <class Command, class Ack>
+std::string text_of(const Outcome<Command, Ack>& o) {
   const std::string what = fmt::format("{} (unit {}, {} seq {})", describe(o.command), o.command.unit(),
                                        o.command.source(), o.command.seq());
   switch (o.result) {
-    case CommandOutcome::Result::accepted:
+    case CommandResult::accepted:
       return fmt::format("accepted: {}, applied at t = {:.6g} tau\n", what, o.ack.sim_time_applied());
-    case CommandOutcome::Result::rejected:
+    case CommandResult::rejected:
       return fmt::format("rejected: {}: {}\n", what, o.ack.reason());
-    case CommandOutcome::Result::no_daemon:
-    case CommandOutcome::Result::no_answer:
+    case CommandResult::no_daemon:
+    case CommandResult::no_answer:
       return fmt::format("no answer: {}: {}\n", what, o.detail);
   }
   return "";
 }
 
-std::string outcome_json(const CommandOutcome& o) {
+template <class Command, class Ack>
+std::string json_of(const Outcome<Command, Ack>& o) {
   JsonObject j;
   j.add("result", result_name(o.result))
       .add("command", describe(o.command))
-      .add("kind", dds::kind_name(o.command.kind()))
+      .add("kind", kind_of(o.command))
       .add("unit", o.command.unit())
       .add("source", o.command.source())
       .add("seq", static_cast<std::uint64_t>(o.command.seq()));
-  if (o.command.kind() == granflow::SET_PUSH_SPEED) j.add("push_speed", o.command.push_speed());
-  if (o.command.kind() == granflow::ORIFICE_OPEN) j.add("orifice_width", o.command.orifice_width());
-  const bool answered = o.result == CommandOutcome::Result::accepted || o.result == CommandOutcome::Result::rejected;
-  j.add("accepted", o.result == CommandOutcome::Result::accepted);
+  add_arguments(j, o.command);
+  const bool answered = o.result == CommandResult::accepted || o.result == CommandResult::rejected;
+  j.add("accepted", o.result == CommandResult::accepted);
   if (answered) {
     j.add("reason", o.ack.reason())
         .add("sim_time_applied", o.ack.sim_time_applied())
@@ -88,6 +121,13 @@ std::string outcome_json(const CommandOutcome& o) {
   j.add("match_ms", milliseconds(o.match_seconds));
   return j.str() + "\n";
 }
+
+}  // namespace
+
+std::string outcome_text(const CommandOutcome& o) { return text_of(o); }
+std::string outcome_json(const CommandOutcome& o) { return json_of(o); }
+std::string outcome_text(const ReplayOutcome& o) { return text_of(o); }
+std::string outcome_json(const ReplayOutcome& o) { return json_of(o); }
 
 std::string state_text(const granflow::BoundaryState& s) {
   std::string out;

@@ -84,6 +84,8 @@ void register_types(fdds::DomainParticipant& participant) {
       fdds::TypeSupport(new granflow::FieldFramePubSubType()),
       fdds::TypeSupport(new granflow::ParticleFramePubSubType()),
       fdds::TypeSupport(new granflow::StatusPubSubType()),
+      fdds::TypeSupport(new granflow::ReplayCommandPubSubType()),
+      fdds::TypeSupport(new granflow::ReplayAckPubSubType()),
   };
   for (const auto& type : types)
     if (type.register_type(&participant) != ReturnCode_t::RETCODE_OK)

@@ -17,6 +17,8 @@ std::string topic_name(const std::string& unit, TopicKind kind) {
     case TopicKind::fields: suffix = "fields"; break;
     case TopicKind::particles: suffix = "particles"; break;
     case TopicKind::status: suffix = "status"; break;
+    case TopicKind::replay_command: suffix = "cmd/replay"; break;
+    case TopicKind::replay_ack: suffix = "ack/replay"; break;
   }
   return fmt::format("rt/granflow/{}/{}", unit, suffix);
 }
@@ -29,6 +31,8 @@ const char* type_name(TopicKind kind) {
     case TopicKind::fields: return "granflow::FieldFrame";
     case TopicKind::particles: return "granflow::ParticleFrame";
     case TopicKind::status: return "granflow::Status";
+    case TopicKind::replay_command: return "granflow::ReplayCommand";
+    case TopicKind::replay_ack: return "granflow::ReplayAck";
   }
   return "";
 }

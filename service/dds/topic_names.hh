@@ -6,7 +6,7 @@
 
 namespace granflow::dds {
 
-/// The six topics of a unit.
+/// The topics of a unit.
 enum class TopicKind {
   command,    ///< cmd/boundary: BoundaryCommand, operator -> daemon
   ack,        ///< ack/boundary: CommandAck, one per command
@@ -14,6 +14,8 @@ enum class TopicKind {
   fields,     ///< fields: FieldFrame
   particles,  ///< particles: ParticleFrame, best effort
   status,     ///< status: Status, transient-local
+  replay_command,  ///< cmd/replay: ReplayCommand, operator -> granreplay
+  replay_ack,      ///< ack/replay: ReplayAck, one per replay command
 };
 
 /// "rt/granflow/<unit>/cmd/boundary" etc.

@@ -20,6 +20,8 @@ TopicPolicies policies(TopicKind kind) {
   switch (kind) {
     case TopicKind::command:
     case TopicKind::ack:
+    case TopicKind::replay_command:
+    case TopicKind::replay_ack:
       p.history = fdds::KEEP_ALL_HISTORY_QOS;
       p.depth = 100;
       break;

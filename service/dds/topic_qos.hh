@@ -10,7 +10,8 @@
 
 namespace granflow::dds {
 
-/// Writer QoS: cmd reliable volatile keep-all; ack reliable volatile keep-all;
+/// Writer QoS: cmd (boundary and replay) reliable volatile keep-all; ack
+/// (boundary and replay) reliable volatile keep-all;
 /// state reliable transient-local keep-last 1; fields reliable volatile
 /// keep-last 1, asynchronous (never blocks the step loop); particles best
 /// effort keep-last 1, asynchronous; status reliable transient-local keep-last 1.

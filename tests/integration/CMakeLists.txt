@@ -71,3 +71,21 @@ endforeach()
 gtest_discover_tests(granctl_fake_tests DISCOVERY_MODE PRE_TEST PROPERTIES TIMEOUT 120 LABELS "integration;dds")
 gtest_discover_tests(granctl_daemon_tests DISCOVERY_MODE PRE_TEST
   PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE LABELS "integration;dds")
+
+# granreplay as a real child process (with granflow run making its sessions,
+# granctl controlling and reading it, and an in-test subscriber), serially:
+# it times frames. In a private network namespace.
+add_executable(granreplay_tests granreplay_test.cc)
+target_compile_definitions(granreplay_tests PRIVATE
+  GRANREPLAY_BIN="$<TARGET_FILE:granreplay>"
+  GRANCTL_BIN="$<TARGET_FILE:granctl>"
+  GRANFLOW_BIN="$<TARGET_FILE:granflow>"
+  GRANFLOWD_BIN="$<TARGET_FILE:granflowd>"
+  GRANFLOW_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+  PYTHON3="${Python3_EXECUTABLE}")
+target_link_libraries(granreplay_tests PRIVATE granflow_dds granflow_test_support GTest::gtest_main)
+add_dependencies(granreplay_tests granreplay granctl granflow granflowd)
+set_target_properties(granreplay_tests PROPERTIES
+  CROSSCOMPILING_EMULATOR ${CMAKE_SOURCE_DIR}/deploy/netns-launch)
+gtest_discover_tests(granreplay_tests DISCOVERY_MODE PRE_TEST
+  PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE LABELS "integration;dds")

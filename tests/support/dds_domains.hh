@@ -42,4 +42,11 @@ inline constexpr int granctl_daemon_invalid = 154;
 inline constexpr int granctl_daemon_concurrent = 155;
 inline constexpr int granctl_daemon_killed = 156;
 
+// granreplay (tests/integration/granreplay_test.cc): 180-189.
+inline constexpr int granreplay_frames = 180;
+inline constexpr int granreplay_control = 181;
+inline constexpr int granreplay_granctl = 182;
+inline constexpr int granreplay_v2 = 183;
+inline constexpr int granreplay_recorded = 184;
+
 }  // namespace granflow::test::dds_domain
