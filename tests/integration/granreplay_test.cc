@@ -219,7 +219,7 @@ void make_v2(const std::string& v1, const std::string& v2) {
 TEST(GranreplayPlay, FramesAreByteEqualAtTheScaledTimingForTwoRates) {
   TempDir tmp;
   const std::string session = tmp.file("run.h5");
-  make_session(session, 20, 0.1);
+  ASSERT_NO_FATAL_FAILURE(make_session(session, 20, 0.1));
   const std::vector<double> times = frame_times(session);
   ASSERT_EQ(times.size(), 20u);
   const double bead = 2.5;  // m: 0.505 s per tau, so a frame every 50 ms at rate 1
@@ -269,7 +269,7 @@ TEST(GranreplayPlay, FramesAreByteEqualAtTheScaledTimingForTwoRates) {
 TEST(GranreplayControl, PauseResumeStepAndSeekChangeWhatIsPublishedAndAreAcked) {
   TempDir tmp;
   const std::string session = tmp.file("run.h5");
-  make_session(session, 41, 0.1);
+  ASSERT_NO_FATAL_FAILURE(make_session(session, 41, 0.1));
   const std::vector<double> times = frame_times(session);
   ASSERT_EQ(times.size(), 41u);
   const int d = domain::granreplay_control;
@@ -344,7 +344,7 @@ TEST(GranreplayControl, PauseResumeStepAndSeekChangeWhatIsPublishedAndAreAcked) 
 TEST(GranreplayGranctl, StatusStateAndWatchShowTheReplay) {
   TempDir tmp;
   const std::string session = tmp.file("watched.h5");
-  make_session(session, 20, 0.1);
+  ASSERT_NO_FATAL_FAILURE(make_session(session, 20, 0.1));
   const int d = domain::granreplay_granctl;
   auto replay = start_replay({"play", session, "--unit", "replay3", "--domain", std::to_string(d), "--bead-diameter",
                               "1", "--loop", "--quiet"});
@@ -362,10 +362,13 @@ TEST(GranreplayGranctl, StatusStateAndWatchShowTheReplay) {
   ASSERT_EQ(state.exit_code, 0) << state.out << state.err;
   EXPECT_TRUE(contains(state.out, "orifice        open, width 2 d")) << "the scene's orifice: " << state.out;
 
-  auto watch = granctl(granctl_args("replay3", d, 20, {"watch", "--frames", "2", "--colors", "plain"})).result;
+  // Frames come every 32 ms: the status line shows the Status from the
+  // first frames on that arrive after the (transient-local) Status did.
+  auto watch = granctl(granctl_args("replay3", d, 20, {"watch", "--frames", "15", "--colors", "plain"})).result;
   ASSERT_EQ(watch.exit_code, 0) << watch.out << watch.err;
   EXPECT_TRUE(contains(watch.out, "replay3  t = ")) << watch.out;
   EXPECT_TRUE(contains(watch.out, "| replay  rtf")) << watch.out;
+  EXPECT_TRUE(contains(watch.out, "| orifice open 2 d")) << watch.out;
   stop_replay(*replay);
 }
 
@@ -376,8 +379,8 @@ TEST(GranreplayGranctl, StatusStateAndWatchShowTheReplay) {
 TEST(GranreplayPlay, V2RecordingIsTimedByWallTimeAndRepublishesStatusAndState) {
   TempDir tmp;
   const std::string v1 = tmp.file("v1.h5"), v2 = tmp.file("v2.h5");
-  make_session(v1, 12, 0.1);
-  make_v2(v1, v2);
+  ASSERT_NO_FATAL_FAILURE(make_session(v1, 12, 0.1));
+  ASSERT_NO_FATAL_FAILURE(make_v2(v1, v2));
   // make_v2_session.py: frame k at wall time 0.1 k s for k < 6, then 0.5 + 0.05 (k - 5) s;
   // status rows every 0.25 s (particles 700 + k, health ok but the last, row 3, lagging);
   // state rows at 0 and 0.55 s (orifice width 2, then 3.25).
@@ -433,7 +436,7 @@ TEST(GranreplayPlay, V2RecordingIsTimedByWallTimeAndRepublishesStatusAndState) {
 TEST(GranreplayInfo, SummarisesASessionAndRejectsTruncatedAndNonHdf5Files) {
   TempDir tmp;
   const std::string session = tmp.file("run.h5");
-  make_session(session, 20, 0.1);
+  ASSERT_NO_FATAL_FAILURE(make_session(session, 20, 0.1));
   auto r = run_process({GRANREPLAY_BIN, "info", session});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   std::cout << r.out;
