@@ -5,6 +5,8 @@ add_library(granflow_cli STATIC
   progress.cc
   summary_json.cc
   run_model.cc
+  checkpoints.cc
+  boundary_schedule.cc
   run_command.cc
   scene_command.cc
   compare_command.cc

@@ -11,6 +11,8 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
+#include "cli/boundary_schedule.hh"
+#include "cli/checkpoints.hh"
 #include "cli/logging.hh"
 #include "cli/progress.hh"
 #include "cli/summary_json.hh"
@@ -67,23 +69,45 @@ std::string particle_counts(const RunModel& model) {
   return model.coupled() ? fmt::format("{} in, {} out", model.particles_in(), model.discharged()) : std::string();
 }
 
-/// The stepping part of a run, from the model's construction on; fills `summary`.
+/// The stepping part of a run, from the model's construction (or restore) on; fills `summary`.
 void run_model(const RunOptions& o, const Scene& scene, RunSummary& summary, std::unique_ptr<RunModel>& model,
                std::unique_ptr<SessionWriter>& writer) {
   auto log = logger("model");
-  model = make_run_model(scene);
+  if (!model) {
+    model = make_run_model(scene);
+    const Grid& g = model->continuum().grid();
+    log->info("grid {} x {} x {} cells, h = {:g} d, hy = {:g} d; c_p = {:.4g} d/tau, dt = {:.4g} tau", g.nx, g.ny,
+              g.nz, g.h, g.hy, model->continuum().wave_speed(), model->continuum().dt());
+    const Stopwatch relax_clock;
+    const EquilibriumReport relax = model->relax_to_equilibrium();
+    summary.relax_steps = relax.steps;
+    summary.relax_residual = relax.residual;
+    summary.relax_converged = relax.converged;
+    log->info("initial equilibrium: {} relaxation steps, bulk residual {:.3g} ({}), {:.3g} s", relax.steps,
+              relax.residual, relax.converged ? "converged" : "NOT converged", relax_clock.seconds());
+  }
   const ContinuumSolver& solver = model->continuum();
   const Grid& g = solver.grid();
-  log->info("grid {} x {} x {} cells, h = {:g} d, hy = {:g} d; c_p = {:.4g} d/tau, dt = {:.4g} tau", g.nx, g.ny, g.nz,
-            g.h, g.hy, solver.wave_speed(), solver.dt());
+  const double start = model->time();  // 0, or the restored checkpoint's time
+  if (o.duration < start - 1e-12 * std::max(1.0, start))
+    logger("cli")->warn("--duration {:g} tau is before the checkpoint's time {:.6g} tau: nothing to run", o.duration,
+                        start);
 
-  const Stopwatch relax_clock;
-  const EquilibriumReport relax = model->relax_to_equilibrium();
-  summary.relax_steps = relax.steps;
-  summary.relax_residual = relax.residual;
-  summary.relax_converged = relax.converged;
-  log->info("initial equilibrium: {} relaxation steps, bulk residual {:.3g} ({}), {:.3g} s", relax.steps,
-            relax.residual, relax.converged ? "converged" : "NOT converged", relax_clock.seconds());
+  BoundarySchedule schedule;
+  if (!o.schedule.empty()) {
+    schedule = BoundarySchedule::read(o.schedule);
+    schedule.skip_before(start);
+    logger("cli")->info("schedule {}: {} commands", o.schedule, schedule.commands().size());
+    schedule.apply_due(start, *model);
+  }
+  std::unique_ptr<Checkpointer> checkpoints;
+  std::function<void()> after_step;
+  if (o.checkpoint_every > 0) {
+    checkpoints = std::make_unique<Checkpointer>(o.checkpoint_every, o.checkpoint_dir, scene_to_toml(scene), start);
+    after_step = [&] { checkpoints->after_step(*model); };
+    logger("io")->info("checkpoints every {:g} tau into {}/ (and one at the end)", o.checkpoint_every,
+                       o.checkpoint_dir);
+  }
 
   // Particle snapshots: coupled runs that record a session, every --particles-every.
   double snapshot_every = o.particles_every;
@@ -110,19 +134,31 @@ void run_model(const RunOptions& o, const Scene& scene, RunSummary& summary, std
   }
 
   // Frames at k * frame_every and snapshots at s * snapshot_every (both capped at
-  // the duration): advance to whichever is next, record what is due there.
+  // the duration), and the schedule's commands: advance to whichever is next,
+  // record (or apply) what is due there. A restored run starts with the first
+  // of each after its start time, so it lands on the times the uninterrupted
+  // run landed on (and takes the same steps).
   const auto count = [&](double every) {
     return every > 0 ? std::max(0L, static_cast<long>(std::ceil(o.duration / every - 1e-9))) : 0L;
   };
   const long frames = count(o.frame_every), snapshots = count(snapshot_every);
+  const auto first_after_start = [&](double every, long n) {
+    long k = 1;
+    if (start > 0 && every > 0) k = std::max(1L, static_cast<long>(std::floor(start / every)));
+    while (k <= n && std::min(k * every, o.duration) <= start + 1e-12 * std::max(1.0, start)) ++k;
+    return k;
+  };
   constexpr double kNever = std::numeric_limits<double>::infinity();
   const Stopwatch clock;
   Progress progress(Progress::mode_for_stderr(o.quiet), o.duration);
-  for (long k = 1, s = 1; k <= frames || s <= snapshots;) {
+  for (long k = first_after_start(o.frame_every, frames), s = first_after_start(snapshot_every, snapshots);
+       k <= frames || s <= snapshots;) {
     const double t_frame = k <= frames ? std::min(k * o.frame_every, o.duration) : kNever;
     const double t_snapshot = s <= snapshots ? std::min(s * snapshot_every, o.duration) : kNever;
-    const double t = std::min(t_frame, t_snapshot);
-    model->advance_to(t);
+    const double t_command = schedule.next_time() < o.duration ? schedule.next_time() : kNever;
+    const double t = std::min({t_frame, t_snapshot, t_command});
+    model->advance_to(t, after_step);
+    if (t_command <= t) schedule.apply_due(t, *model);
     if (t_frame <= t) {
       if (writer) record_frame(*writer, *model);
       ++k;
@@ -135,6 +171,9 @@ void run_model(const RunOptions& o, const Scene& scene, RunSummary& summary, std
     if (g_signal) throw Interrupted(g_signal);
   }
   progress.finish(model->time(), clock.seconds(), particle_counts(*model));
+  if (checkpoints) {
+    checkpoints->write(*model);
+  }
 }
 
 }  // namespace
@@ -145,9 +184,33 @@ Interrupted::Interrupted(int sig)
 
 CLI::App* add_run_command(CLI::App& app, RunOptions& o) {
   CLI::App* cmd = app.add_subcommand("run", "Run one scene headless and record it to an HDF5 session file.");
-  cmd->add_option("scene", o.scene, "Scene file (TOML, see docs/scene.md)")->required()->check(CLI::ExistingFile);
-  cmd->add_option("--duration", o.duration, "Sim time to run to, tau")->capture_default_str()->check(
-      CLI::NonNegativeNumber);
+  CLI::Option* scene =
+      cmd->add_option("scene", o.scene, "Scene file (TOML, see docs/scene.md); not with --restore")
+          ->check(CLI::ExistingFile);
+  CLI::Option* restore =
+      cmd->add_option("--restore", o.restore,
+                      "Continue from this checkpoint (its scene, state, boundary state and counters; "
+                      "docs/checkpoint.md) instead of a scene file")
+          ->type_name("CKPT.h5")
+          ->excludes(scene);
+  scene->excludes(restore);
+  cmd->add_option("--duration", o.duration, "Sim time to run to, tau (absolute: also after --restore)")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--schedule", o.schedule,
+                  "Boundary commands at given sim times (TOML [[command]] t, orifice, orifice_width, push_speed; "
+                  "docs/cli.md)")
+      ->type_name("FILE.toml")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--checkpoint-every", o.checkpoint_every,
+                  "Write a checkpoint every this much sim time (at the first step boundary past each multiple), "
+                  "and one at the end, tau; 0 = none")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--checkpoint-dir", o.checkpoint_dir,
+                  "Directory of the checkpoints (checkpoint_step<N>_t<T>.h5), created if missing")
+      ->capture_default_str()
+      ->type_name("DIR");
   cmd->add_option("--set", o.sets, "Override a scene key, e.g. --set grid.h=1.25 (repeatable)")
       ->type_name("SECTION.KEY=VALUE")
       ->allow_extra_args(false);
@@ -169,7 +232,9 @@ CLI::App* add_run_command(CLI::App& app, RunOptions& o) {
   cmd->footer(
       "Example:\n  granflow run config/silo_seed.toml --duration 20 --set orifice.width=6.5 --out silo.h5 "
       "--summary-json silo.json\n"
-      "  granflow run config/silo_w40.toml --duration 5 --out w40.h5 --particles-every 0.5");
+      "  granflow run config/silo_w40.toml --duration 5 --out w40.h5 --particles-every 0.5\n"
+      "  granflow run config/silo_w40.toml --duration 4 --checkpoint-every 1 --checkpoint-dir ckpt\n"
+      "  granflow run --restore ckpt/checkpoint_step000001234_t2.0012.h5 --duration 6 --out rest.h5");
   return cmd;
 }
 
@@ -178,9 +243,19 @@ int run_command(const RunOptions& o) {
   auto cli = logger("cli");
   const Stopwatch wall;
 
-  const Scene scene = load_scene(o.scene, o.sets);
-  cli->info("scene '{}' from {}{}", scene.name, o.scene,
-            o.sets.empty() ? "" : fmt::format(" with --set {}", fmt::join(o.sets, ", ")));
+  if (o.scene.empty() == o.restore.empty()) throw UsageError("run: give a scene file or --restore CKPT.h5");
+  std::unique_ptr<RunModel> model;
+  Scene scene;
+  if (o.restore.empty()) {
+    scene = load_scene(o.scene, o.sets);
+    cli->info("scene '{}' from {}{}", scene.name, o.scene,
+              o.sets.empty() ? "" : fmt::format(" with --set {}", fmt::join(o.sets, ", ")));
+  } else {
+    RestoredRun restored = restore_run(o.restore, o.sets);
+    scene = std::move(restored.scene);
+    model = std::move(restored.model);
+    cli->info("scene '{}' from the checkpoint {}", scene.name, o.restore);
+  }
 
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
@@ -188,7 +263,6 @@ int run_command(const RunOptions& o) {
   RunSummary summary;
   summary.scene = scene.name;
   if (!o.out.empty()) summary.out = o.out;
-  std::unique_ptr<RunModel> model;
   std::unique_ptr<SessionWriter> writer;
   std::exception_ptr failure;
   try {

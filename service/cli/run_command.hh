@@ -4,7 +4,10 @@
 // the initial equilibrium, then steps to --duration, recording a frame every
 // --frame-every tau to the --out session file (frame 0 at t = 0) and, for
 // coupled runs, a particle snapshot every --particles-every tau, showing
-// progress, and finally writes the --summary-json.
+// progress, and finally writes the --summary-json. --schedule applies timed
+// boundary commands; --checkpoint-every writes checkpoints (and one at the
+// end); --restore continues a run from a checkpoint instead of a scene file
+// (docs/checkpoint.md).
 #pragma once
 
 #include <stdexcept>
@@ -17,8 +20,12 @@ namespace granflow {
 
 /// Options of `granflow run` (defaults as shown by --help).
 struct RunOptions {
-  std::string scene;               ///< scene file (TOML)
-  double duration = 10.0;          ///< sim time to run to, tau
+  std::string scene;               ///< scene file (TOML); empty with --restore
+  std::string restore;             ///< checkpoint to continue from (instead of a scene); empty: none
+  double duration = 10.0;          ///< sim time to run to (absolute, also after --restore), tau
+  std::string schedule;            ///< boundary command schedule (TOML); empty: none
+  double checkpoint_every = 0.0;   ///< sim time between checkpoints, tau; 0 = none
+  std::string checkpoint_dir = "checkpoints";  ///< directory of the checkpoints
   std::vector<std::string> sets;   ///< --set section.key=value overrides, in order
   std::string out;                 ///< session file (HDF5); empty: record nothing
   double frame_every = 0.1;        ///< sim time between recorded frames, tau

@@ -1,5 +1,6 @@
 #include "cli/run_model.hh"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -7,6 +8,7 @@
 #include "cli/logging.hh"
 #include "io/packing_cache.hh"
 #include "model/coupled_model.hh"
+#include "model/errors.hh"
 
 namespace granflow {
 
@@ -21,9 +23,42 @@ EquilibriumReport RunModel::relax_to_equilibrium() {
   return coupled_ ? coupled_->relax_to_equilibrium() : continuum_->relax_to_equilibrium();
 }
 
-void RunModel::advance_to(double t) {
-  if (coupled_) coupled_->advance_to(t);
-  else continuum_->advance_to(t);
+void RunModel::advance_to(double t, const std::function<void()>& after_step) {
+  if (!after_step) {
+    if (coupled_) coupled_->advance_to(t);
+    else continuum_->advance_to(t);
+    return;
+  }
+  // The loops of CoupledModel::advance_to and ContinuumSolver::advance_to,
+  // step by step (the same steps: each is step(t) on the same state).
+  const double tolerance = 1e-12 * std::max(1.0, std::abs(t));
+  if (coupled_) {
+    while (coupled_->time() < t - tolerance) {
+      coupled_->step(t);
+      after_step();
+    }
+    return;
+  }
+  while (continuum_->time() < t - tolerance) {
+    continuum_->step(t);
+    if (t - continuum_->time() <= tolerance) continuum_->state().time = t;
+    after_step();
+  }
+}
+
+ModelState RunModel::capture() const {
+  if (coupled_) return coupled_->capture();
+  return ModelState{.continuum = continuum_->capture(), .discrete = std::nullopt};
+}
+
+void RunModel::restore(const ModelState& state) {
+  if (coupled_) {
+    coupled_->restore(state);
+    return;
+  }
+  if (state.discrete)
+    throw DataError("the state holds particles (a coupled run), the scene runs the continuum alone");
+  continuum_->restore(state.continuum);
 }
 
 void RunModel::step() {
@@ -76,6 +111,16 @@ FrameView RunModel::frame(std::vector<double>& velocity) const {
           .surface = s.level_set(),
           .discharged = discharged(),
           .particles_in = particles_in()};
+}
+
+std::unique_ptr<RunModel> restore_run_model(const Scene& scene, const ModelState& state) {
+  if (scene.discrete.enabled != state.discrete.has_value())
+    throw DataError(scene.discrete.enabled ? "the scene is coupled (discrete.enabled) but the state has no particles"
+                                           : "the scene runs the continuum alone but the state holds particles");
+  auto model = scene.discrete.enabled ? std::make_unique<RunModel>(scene, state.discrete->particles)
+                                      : std::make_unique<RunModel>(scene);
+  model->restore(state);
+  return model;
 }
 
 std::unique_ptr<RunModel> make_run_model(const Scene& scene) {

@@ -4,6 +4,7 @@
 // loop, recording and summary see only this, so there is one code path.
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <string>
 #include <utility>
@@ -11,6 +12,7 @@
 
 #include "io/session_writer.hh"
 #include "model/continuum_solver.hh"
+#include "model/model_state.hh"
 #include "model/particles.hh"
 #include "model/scene.hh"
 
@@ -31,10 +33,18 @@ class RunModel {
   /// Static equilibrium before t = 0 (for the coupled model phi and the
   /// surface come from the particles first).
   EquilibriumReport relax_to_equilibrium();
-  /// Steps until time() == t, tau.
-  void advance_to(double t);
+  /// Steps until time() == t, tau (the last steps shortened to land on t),
+  /// calling `after_step` (if any) after every step: the checkpoint hook, which
+  /// sees the model at a step boundary without changing the steps taken.
+  void advance_to(double t, const std::function<void()>& after_step = {});
   /// One continuum step (and the discrete step due with it), of the solver's dt.
   void step();
+
+  /// Everything the model carries from one step to the next (checkpoints).
+  ModelState capture() const;
+  /// Continues from `state`, captured from a model of the same scene and kind.
+  /// Throws DataError when it does not fit (grid sizes, coupled or not).
+  void restore(const ModelState& state);
 
   // --- boundary commands (take effect at the next step) ---
   void set_orifice_open(bool open);
@@ -77,5 +87,9 @@ class RunModel {
 /// or read from a file), or the continuum alone; logs where the packing comes
 /// from on the "io" logger. Shared by `granflow run` and granflowd.
 std::unique_ptr<RunModel> make_run_model(const Scene& scene);
+
+/// The model of `scene` continued from `state` (no packing is read, no
+/// equilibrium relaxed). Throws DataError when the state does not fit the scene.
+std::unique_ptr<RunModel> restore_run_model(const Scene& scene, const ModelState& state);
 
 }  // namespace granflow

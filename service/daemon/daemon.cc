@@ -12,6 +12,7 @@
 
 #include "cli/logging.hh"
 #include "dds/field_frame_builder.hh"
+#include "io/scene_file.hh"
 #include "model/errors.hh"
 
 namespace fdds = eprosima::fastdds::dds;
@@ -42,14 +43,15 @@ const char* mode_name(bool paused, bool idle, bool failed) {
 
 }  // namespace
 
-Daemon::Daemon(const DaemonOptions& options, const Scene& scene, const dds::TransportConfig& transport)
+Daemon::Daemon(const DaemonOptions& options, const Scene& scene, const dds::TransportConfig& transport,
+               std::unique_ptr<RunModel> restored)
     : options_(options),
       scene_(scene),
       seconds_per_tau_(seconds_per_tau(options.bead_diameter)),
       pacer_(pace_factor(options.pace), seconds_per_tau_) {
   dds::validate_unit_name(options_.unit);
   dds::validate_domain_id(options_.domain);
-  build_model();
+  build_model(std::move(restored));
 
   auto log = logger("dds");
   participant_ = std::make_unique<dds::Participant>(options_.domain, "granflowd/" + options_.unit, transport);
@@ -76,16 +78,24 @@ Daemon::~Daemon() {
   logger("dds")->info("DDS entities deleted");
 }
 
-void Daemon::build_model() {
+void Daemon::build_model(std::unique_ptr<RunModel> restored) {
   auto log = logger("model");
   const auto start = Clock::now();
-  model_ = make_run_model(scene_);
-  const Grid& g = model_->continuum().grid();
-  log->info("grid {} x {} x {} cells, h = {:g} d, hy = {:g} d; dt = {:.4g} tau", g.nx, g.ny, g.nz, g.h, g.hy,
-            model_->continuum().dt());
-  const EquilibriumReport relax = model_->relax_to_equilibrium();
-  log->info("initial equilibrium: {} relaxation steps, residual {:.3g}, model ready in {:.3g} s", relax.steps,
-            relax.residual, std::chrono::duration<double>(Clock::now() - start).count());
+  if (restored) {
+    model_ = std::move(restored);
+  } else {
+    model_ = make_run_model(scene_);
+    const Grid& g = model_->continuum().grid();
+    log->info("grid {} x {} x {} cells, h = {:g} d, hy = {:g} d; dt = {:.4g} tau", g.nx, g.ny, g.nz, g.h, g.hy,
+              model_->continuum().dt());
+    const EquilibriumReport relax = model_->relax_to_equilibrium();
+    log->info("initial equilibrium: {} relaxation steps, residual {:.3g}, model ready in {:.3g} s", relax.steps,
+              relax.residual, std::chrono::duration<double>(Clock::now() - start).count());
+  }
+  // Checkpoints count from the model's start (0 after a reset, or the checkpoint's time).
+  if (options_.checkpoint_every > 0)
+    checkpoints_ = std::make_unique<Checkpointer>(options_.checkpoint_every, options_.checkpoint_dir,
+                                                  scene_to_toml(scene_), model_->time());
   failure_.clear();
   rest_since_ = -1;
   idle_ = false;
@@ -114,6 +124,17 @@ void Daemon::step() {
     return;
   }
   check_rest();
+  checkpoint(false);
+}
+
+void Daemon::checkpoint(bool final) {
+  if (!checkpoints_ || !failure_.empty()) return;
+  try {
+    if (final) checkpoints_->write(*model_);
+    else checkpoints_->after_step(*model_);
+  } catch (const std::exception& e) {
+    logger("io")->error("checkpoint not written (the model keeps running): {}", e.what());
+  }
 }
 
 void Daemon::check_rest() {
@@ -415,6 +436,7 @@ void Daemon::run(const std::atomic<bool>& stop) {
     inbox_.wait_until(wake);
   }
   log->info("stopping at t = {:.6g} tau after {} continuum steps", model_->time(), model_->continuum().steps());
+  checkpoint(true);
   publish_state();
   publish_status(Clock::now());
 }

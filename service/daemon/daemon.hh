@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "cli/checkpoints.hh"
 #include "cli/run_model.hh"
 #include "daemon/command_inbox.hh"
 #include "daemon/daemon_options.hh"
@@ -28,10 +29,12 @@ namespace granflow {
 
 class Daemon {
  public:
-  /// Builds the model (packing and static equilibrium) and then the DDS
-  /// entities. Throws ConfigError for a bad scene, pace, unit or domain;
-  /// NumericalError if the initial equilibrium fails.
-  Daemon(const DaemonOptions& options, const Scene& scene, const dds::TransportConfig& transport);
+  /// Builds the model (packing and static equilibrium; or takes `restored`,
+  /// a model continued from a checkpoint) and then the DDS entities. Throws
+  /// ConfigError for a bad scene, pace, unit or domain; NumericalError if the
+  /// initial equilibrium fails.
+  Daemon(const DaemonOptions& options, const Scene& scene, const dds::TransportConfig& transport,
+         std::unique_ptr<RunModel> restored = nullptr);
   /// Stops the publisher threads, then deletes the DDS entities (reverse order).
   ~Daemon();
   Daemon(const Daemon&) = delete;
@@ -44,7 +47,10 @@ class Daemon {
   using Clock = std::chrono::steady_clock;
   enum class Mode { running, paused, idle, failed };
 
-  void build_model();
+  /// The scene's model at t = 0, or `restored` (a checkpoint's) when given.
+  void build_model(std::unique_ptr<RunModel> restored = nullptr);
+  /// A checkpoint when one is due (or now, when `final`); a failure is logged, never fatal.
+  void checkpoint(bool final);
   Mode mode() const;
   /// Steps once; a numerical failure switches to "failed".
   void step();
@@ -66,6 +72,7 @@ class Daemon {
   double seconds_per_tau_;
   Pacer pacer_;
   std::unique_ptr<RunModel> model_;
+  std::unique_ptr<Checkpointer> checkpoints_;  ///< --checkpoint-every, or null
   std::vector<double> velocity_scratch_;  ///< cell-centre velocity of the frame being assembled
 
   // boundary state kept by the daemon

@@ -10,7 +10,22 @@
 namespace granflow {
 
 void add_daemon_options(CLI::App& app, DaemonOptions& o) {
-  app.add_option("--scene", o.scene, "Scene file (TOML, see docs/scene.md)")->required()->check(CLI::ExistingFile);
+  CLI::Option* scene =
+      app.add_option("--scene", o.scene, "Scene file (TOML, see docs/scene.md); --scene or --restore is required")
+          ->check(CLI::ExistingFile);
+  CLI::Option* restore = app.add_option("--restore", o.restore,
+                                        "Continue from this checkpoint (its scene, state, boundary state and "
+                                        "counters; docs/checkpoint.md) instead of a scene file")
+                             ->type_name("CKPT.h5")
+                             ->excludes(scene);
+  scene->excludes(restore);
+  app.add_option("--checkpoint-every", o.checkpoint_every,
+                 "Write a checkpoint every this much sim time (and one when stopping), tau; 0 = none")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--checkpoint-dir", o.checkpoint_dir, "Directory of the checkpoints, created if missing")
+      ->capture_default_str()
+      ->type_name("DIR");
   app.add_option("--set", o.sets, "Override a scene key, e.g. --set orifice.open=false (repeatable)")
       ->type_name("SECTION.KEY=VALUE")
       ->allow_extra_args(false);

@@ -10,7 +10,10 @@
 namespace granflow {
 
 struct DaemonOptions {
-  std::string scene;                ///< scene TOML file
+  std::string scene;                ///< scene TOML file; empty with --restore
+  std::string restore;              ///< checkpoint to continue from instead of the scene's t = 0
+  double checkpoint_every = 0;      ///< sim time between checkpoints, tau; 0 = none
+  std::string checkpoint_dir = "checkpoints";  ///< directory of the checkpoints
   std::vector<std::string> sets;    ///< --set SECTION.KEY=VALUE overrides
   std::string unit = "silo";        ///< the silo's name in the topic names
   int domain = 0;                   ///< DDS domain id

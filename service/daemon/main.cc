@@ -3,6 +3,7 @@
 // boundary state and status for control dashboards (DESIGN.md §4, docs/daemon.md).
 //
 //   deploy/netns-launch build/bin/granflowd --scene config/silo_seed.toml
+//   deploy/netns-launch build/bin/granflowd --restore checkpoints/checkpoint_step000012345_t20.0004.h5
 //
 // Exit codes (model/errors.hh): 0 after SIGINT/SIGTERM or --duration, 64
 // usage, 65 bad data file, 70 software / failed initial equilibrium, 74 io,
@@ -16,6 +17,7 @@
 #include <fmt/ranges.h>
 
 #include "cli/logging.hh"
+#include "cli/checkpoints.hh"
 #include "daemon/daemon.hh"
 #include "daemon/daemon_options.hh"
 #include "dds/shm_cleanup.hh"
@@ -64,8 +66,11 @@ int main(int argc, char** argv) {
     granflow::setup_logging(o.log_level);
     granflow::pace_factor(o.pace);  // a bad --pace is a usage error before anything starts
     auto log = granflow::logger("daemon");
-    const granflow::Scene scene = granflow::load_scene(o.scene, o.sets);
-    log->info("scene '{}' from {}{}", scene.name, o.scene,
+    if (o.scene.empty() == o.restore.empty()) throw granflow::UsageError("give --scene FILE.toml or --restore CKPT.h5");
+    granflow::RestoredRun restored;
+    if (!o.restore.empty()) restored = granflow::restore_run(o.restore, o.sets);
+    const granflow::Scene scene = o.restore.empty() ? granflow::load_scene(o.scene, o.sets) : restored.scene;
+    log->info("scene '{}' from {}{}", scene.name, o.restore.empty() ? o.scene : o.restore,
               o.sets.empty() ? "" : fmt::format(" with --set {}", fmt::join(o.sets, ", ")));
     granflow::dds::TransportConfig transport;
     if (!o.dds_config.empty()) transport = granflow::dds::read_transport_config(o.dds_config);
@@ -78,7 +83,7 @@ int main(int argc, char** argv) {
     std::signal(SIGINT, on_signal);
     std::signal(SIGTERM, on_signal);
     {
-      granflow::Daemon daemon(o, scene, transport);
+      granflow::Daemon daemon(o, scene, transport, std::move(restored.model));
       daemon.run(g_stop);
     }
     log->info("stopped cleanly");

@@ -12,6 +12,7 @@ add_library(granflow_io STATIC
   session_writer.cc
   session_reader.cc
   xdmf_sidecar.cc
+  checkpoint_file.cc
   dem_reference.cc
   dem_comparison.cc)
 target_include_directories(granflow_io PUBLIC ${CMAKE_SOURCE_DIR}/service)

@@ -489,6 +489,35 @@ void ContinuumSolver::nudge_surface(const std::vector<double>& solid_fraction, d
   recompute_fill();
 }
 
+// ---------------------------------------------------------------- checkpoints
+
+ContinuumSolverState ContinuumSolver::capture() const { return {state_, solid_fraction_, wave_speed_}; }
+
+void ContinuumSolver::restore(const ContinuumSolverState& saved) {
+  const ContinuumState& f = saved.fields;
+  const size_t nodes = grid_.nodes(), cells = grid_.cells();
+  auto check = [](const char* name, size_t got, size_t want) {
+    if (got != want) {
+      std::ostringstream s;
+      s << "continuum array '" << name << "' holds " << got << " values, the scene's grid needs " << want;
+      throw DataError(s.str());
+    }
+  };
+  check("velocity", f.velocity.size(), 3 * nodes);
+  check("node_mass", f.node_mass.size(), nodes);
+  check("force", f.force.size(), 3 * nodes);
+  check("stress", f.stress.size(), 6 * cells);
+  check("viscous_stress", f.viscous_stress.size(), 6 * cells);
+  check("phi", f.phi.size(), cells);
+  check("level_set", f.level_set.size(), cells);
+  check("fill", f.fill.size(), cells);
+  check("yielded", f.yielded.size(), cells);
+  check("plate_solid_fraction", saved.plate_solid_fraction.size(), cells);
+  state_ = f;
+  solid_fraction_ = saved.plate_solid_fraction;
+  wave_speed_ = saved.wave_speed;
+}
+
 // ---------------------------------------------------------------- drivers
 
 EquilibriumReport ContinuumSolver::relax_to_equilibrium() {

@@ -18,6 +18,7 @@
 #include "boundaries.hh"
 #include "continuum_state.hh"
 #include "grid.hh"
+#include "model_state.hh"
 #include "phase_timer.hh"
 #include "scene.hh"
 #include "stress_update.hh"
@@ -96,6 +97,13 @@ class ContinuumSolver {
   /// surface of the particle pile: the contour where the deposited solid
   /// fraction is half `reference_phi` (the bulk packing fraction).
   void nudge_surface(const std::vector<double>& solid_fraction, double reference_phi, double weight);
+
+  // --- checkpoints (model_state.hh) ---
+  /// Everything this solver carries from one step to the next.
+  ContinuumSolverState capture() const;
+  /// Continues from `state` (captured from a solver of the same scene). Throws
+  /// DataError naming the array whose size does not match this grid.
+  void restore(const ContinuumSolverState& state);
 
   /// Direct access for tests and for the coupling to particles.
   ContinuumState& state() { return state_; }

@@ -11,6 +11,7 @@
 namespace granflow {
 
 struct ContinuumState {
+  ContinuumState() = default;
   explicit ContinuumState(const Grid& g)
       : velocity(3 * g.nodes(), 0.0),
         node_mass(g.nodes(), 0.0),

@@ -216,6 +216,58 @@ void CoupledModel::recycle(size_t n) {
   particles_.id[n] = next_id_++;
 }
 
+ModelState CoupledModel::capture() const {
+  ModelState m;
+  m.continuum = continuum_.capture();
+  DiscreteState& d = m.discrete.emplace();
+  d.particles = particles_;
+  d.displacement = displacement_;
+  d.yielded = yielded_;
+  d.steps_since_discrete = steps_since_discrete_;
+  d.time_of_discrete = time_of_discrete_;
+  d.max_node_displacement = max_node_displacement_;
+  d.discrete_steps = discrete_steps_;
+  d.initial_count = std::int64_t(initial_count_);
+  d.discharged = discharged_;
+  d.discharge_record = discharge_record_;
+  d.max_overlap = max_overlap_;
+  d.last_active = std::int64_t(last_active_);
+  d.recycle_state = recycle_state_;
+  d.next_id = next_id_;
+  return m;
+}
+
+void CoupledModel::restore(const ModelState& m) {
+  if (!m.discrete) throw DataError("the state has no discrete phase (a continuum-alone run), the scene is coupled");
+  const DiscreteState& d = *m.discrete;
+  const Grid& g = continuum_.grid();
+  if (d.displacement.size() != 3 * g.nodes() || d.yielded.size() != g.cells())
+    throw DataError("discrete arrays 'displacement' / 'yielded' do not match the scene's grid");
+  const Particles& p = d.particles;
+  const size_t n = p.size();
+  if (p.y.size() != n || p.z.size() != n || p.diameter.size() != n || p.id.size() != n)
+    throw DataError("particle arrays of different lengths");
+  if (d.initial_count < 0 || d.last_active < 0 || d.discharged < 0 || d.discrete_steps < 0)
+    throw DataError("negative discrete counter");
+  continuum_.restore(m.continuum);
+  particles_ = p;
+  displacement_ = d.displacement;
+  yielded_ = d.yielded;
+  active_.clear();
+  steps_since_discrete_ = d.steps_since_discrete;
+  time_of_discrete_ = d.time_of_discrete;
+  max_node_displacement_ = d.max_node_displacement;
+  discrete_steps_ = d.discrete_steps;
+  initial_count_ = size_t(d.initial_count);
+  discharged_ = d.discharged;
+  discharge_record_ = d.discharge_record;
+  max_overlap_ = d.max_overlap;
+  last_active_ = size_t(d.last_active);
+  recycle_state_ = d.recycle_state;
+  next_id_ = d.next_id;
+  relaxation_.set_walls(walls());
+}
+
 void CoupledModel::deposit(double nudge) {
   deposit_volume_fraction(continuum_.grid(), particles_, solid_);
   if (nudge > 0) continuum_.nudge_surface(solid_, bulk_solid_fraction(solid_), nudge);

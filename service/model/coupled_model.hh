@@ -20,6 +20,7 @@
 #include "continuum_solver.hh"
 #include "deposition.hh"
 #include "discrete_params.hh"
+#include "model_state.hh"
 #include "overlap_relaxation.hh"
 #include "particles.hh"
 
@@ -60,6 +61,14 @@ class CoupledModel {
   double max_overlap() const { return max_overlap_; }  ///< after the last relaxation, d
   /// Particles advected and relaxed at the last discrete step (the rest skipped).
   size_t last_active() const { return last_active_; }
+  // --- checkpoints (model_state.hh) ---
+  /// The continuum's and the discrete phase's state, at a step boundary.
+  ModelState capture() const;
+  /// Continues from `state` (captured from a model of the same scene); its
+  /// particles replace the current ones. Throws DataError for arrays that do
+  /// not match the scene's grid, or a state without a discrete phase.
+  void restore(const ModelState& state);
+
   /// Continuum and discrete phases, seconds.
   const PhaseTimings& discrete_timings() const { return timings_; }
 

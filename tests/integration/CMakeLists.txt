@@ -9,7 +9,7 @@ if(NOT PVPYTHON_EXECUTABLE)
   set(PVPYTHON_EXECUTABLE "")
 endif()
 add_executable(granflow_integration_tests cli_test.cc coupled_run_test.cc compare_test.cc plot_test.cc
-  hostile_inputs_test.cc xdmf_test.cc)
+  hostile_inputs_test.cc xdmf_test.cc checkpoint_test.cc)
 target_compile_definitions(granflow_integration_tests PRIVATE
   GRANFLOW_BIN="$<TARGET_FILE:granflow>"
   GRANFLOW_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
@@ -17,8 +17,8 @@ target_compile_definitions(granflow_integration_tests PRIVATE
   PVPYTHON="${PVPYTHON_EXECUTABLE}")
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
-target_link_libraries(granflow_integration_tests PRIVATE granflow_io granflow_test_support GTest::gtest_main
-  PkgConfig::CAIRO)
+target_link_libraries(granflow_integration_tests PRIVATE granflow_cli granflow_io granflow_test_support
+  GTest::gtest_main PkgConfig::CAIRO)
 add_dependencies(granflow_integration_tests granflow)
 gtest_discover_tests(granflow_integration_tests DISCOVERY_MODE PRE_TEST PROPERTIES TIMEOUT 120 LABELS integration)
 
@@ -52,6 +52,20 @@ gtest_discover_tests(granflow_daemon_commands_tests DISCOVERY_MODE PRE_TEST
   PROPERTIES TIMEOUT 120 LABELS "integration;dds")
 gtest_discover_tests(granflow_daemon_timing_tests DISCOVERY_MODE PRE_TEST
   PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE LABELS "integration;dds")
+
+# granflowd restored from a checkpoint that `granflow run` wrote (issue 6).
+add_executable(granflow_daemon_checkpoint_tests daemon_checkpoint_test.cc)
+target_compile_definitions(granflow_daemon_checkpoint_tests PRIVATE
+  GRANFLOWD_BIN="$<TARGET_FILE:granflowd>"
+  GRANFLOW_BIN="$<TARGET_FILE:granflow>"
+  GRANFLOW_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+target_link_libraries(granflow_daemon_checkpoint_tests PRIVATE granflow_io granflow_dds granflow_test_support
+  GTest::gtest_main)
+add_dependencies(granflow_daemon_checkpoint_tests granflowd granflow)
+set_target_properties(granflow_daemon_checkpoint_tests PROPERTIES
+  CROSSCOMPILING_EMULATOR ${CMAKE_SOURCE_DIR}/deploy/netns-launch)
+gtest_discover_tests(granflow_daemon_checkpoint_tests DISCOVERY_MODE PRE_TEST
+  PROPERTIES TIMEOUT 120 LABELS "integration;dds")
 
 # granctl as a real child process, against an in-test fake daemon (DDS
 # responder in the test process), and against the real granflowd (serially:

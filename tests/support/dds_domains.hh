@@ -21,6 +21,9 @@ inline constexpr int daemon_shm = 117;
 inline constexpr int daemon_killed_client = 118;
 inline constexpr int bench_frames = 130;
 
+// granflowd restored from a checkpoint (tests/integration/daemon_checkpoint_test.cc).
+inline constexpr int daemon_checkpoint_restore = 170;
+
 // granctl against the in-test fake daemon (tests/integration/granctl_fake_test.cc).
 inline constexpr int granctl_fake_accept = 140;
 inline constexpr int granctl_fake_reject = 141;
