@@ -4,9 +4,11 @@ add_library(granflow_daemon STATIC
   daemon_options.cc
   pacer.cc
   command_inbox.cc
+  session_recorder.cc
   daemon.cc)
 target_include_directories(granflow_daemon PUBLIC ${CMAKE_SOURCE_DIR}/service)
 target_link_libraries(granflow_daemon PUBLIC granflow_cli granflow_dds Threads::Threads)
+target_compile_definitions(granflow_daemon PRIVATE GRANFLOW_VERSION="${PROJECT_VERSION}")
 
 add_executable(granflowd main.cc)
 target_compile_definitions(granflowd PRIVATE GRANFLOW_VERSION="${PROJECT_VERSION}")

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <exception>
 #include <map>
 #include <thread>
@@ -52,6 +53,7 @@ Daemon::Daemon(const DaemonOptions& options, const Scene& scene, const dds::Tran
   dds::validate_unit_name(options_.unit);
   dds::validate_domain_id(options_.domain);
   build_model(std::move(restored));
+  start_recording();
 
   auto log = logger("dds");
   participant_ = std::make_unique<dds::Participant>(options_.domain, "granflowd/" + options_.unit, transport);
@@ -105,6 +107,32 @@ void Daemon::build_model(std::unique_ptr<RunModel> restored) {
   status_wall_ = Clock::now();
   interval_running_ = false;
   pacer_.restart(model_->time(), Clock::now());
+}
+
+void Daemon::start_recording() {
+  if (options_.record.empty()) return;
+  RecorderOptions r{.path = options_.record,
+                    .hz = options_.record_hz.value_or(options_.fields_hz),
+                    .particles_every = options_.record_particles_every,
+                    .max_mb = options_.record_max_mb,
+                    .max_seconds = options_.record_max_seconds};
+  std::optional<ParticleRecording> particles;
+  if (model_->coupled()) {
+    particles.emplace();
+    particles->max_particles = std::max(1L, model_->particles_initial());
+    particles->box[0] = scene_.container.width;
+    particles->box[1] = scene_.container.depth;
+    particles->box[2] = scene_.container.height;
+    if (const char* user = std::getenv("USER"); user && *user) particles->author = user;
+    particles->creator_version = GRANFLOW_VERSION;
+  }
+  RecordingInfo info{.writer = "granflowd", .unit = options_.unit, .bead_diameter = options_.bead_diameter};
+  recorder_ = std::make_unique<SessionRecorder>(r, model_->continuum().grid(), scene_to_toml(scene_), particles, info);
+  logger("io")->info("recording to {}: {:g} frames per s{}{}", options_.record, r.hz,
+                     r.particles_every > 0 ? fmt::format(", particles every {:g} tau", r.particles_every) : "",
+                     r.max_mb > 0 || r.max_seconds > 0
+                         ? fmt::format(", next file past {:g} MB or {:g} s (0 = no limit)", r.max_mb, r.max_seconds)
+                         : "");
 }
 
 Daemon::Mode Daemon::mode() const {
@@ -259,6 +287,7 @@ void Daemon::acknowledge(const granflow::BoundaryCommand& c, bool accepted, cons
   ack.reason(reason);
   ack.sim_time_applied(model_->time());
   if (!ack_writer_->write(&ack)) logger("dds")->error("ack of seq {} from '{}' not written", c.seq(), c.source());
+  if (recorder_) recorder_->record_command(c, accepted, reason, model_->time());
 }
 
 // ---------------------------------------------------------------- publishing
@@ -280,6 +309,7 @@ void Daemon::publish_state() {
   state.last_rejected_seq(last_rejected_seq_);
   state.last_rejected_reason(last_rejected_reason_);
   if (!state_writer_->write(&state)) logger("dds")->error("BoundaryState not written");
+  if (recorder_) recorder_->record_state(state);
 }
 
 std::string Daemon::health(std::string& message) const {
@@ -331,7 +361,17 @@ void Daemon::publish_status(Clock::time_point now) {
   }
   status.field_frames(static_cast<uint64_t>(fields_->written()));
   status.field_frames_skipped(static_cast<uint64_t>(fields_->dropped()));
+  status.recording(recorder_ ? recorder_->description() : "off");
+  if (recorder_) {
+    granflow::PhaseSeconds p;
+    p.name("record");
+    p.seconds(recorder_->loop_seconds());
+    status.phases().push_back(p);
+    status.recorded_frames(recorder_->frames_written());
+    status.recorded_frames_dropped(recorder_->frames_dropped());
+  }
   if (!status_writer_->write(&status)) logger("dds")->error("Status not written");
+  if (recorder_) recorder_->record_status(status);
   logger("daemon")->debug("status: t = {:.4g} tau, {:.3g} x real time, health {}", status.sim_time(),
                           status.real_time_factor(), status.health());
   status_wall_ = now;
@@ -406,6 +446,7 @@ void Daemon::run(const std::atomic<bool>& stop) {
       offer_frames();
       next_fields = std::max(next_fields + fields_period, now);
     }
+    if (recorder_) recorder_->tick(*model_, failure_.empty(), now);
     if (now >= next_status) {
       publish_state();
       publish_status(now);
@@ -418,6 +459,7 @@ void Daemon::run(const std::atomic<bool>& stop) {
     }
     if (mode() != Mode::running) interval_running_ = false;
     Clock::time_point wake = std::min({next_fields, next_status, now + kMaxWait});
+    if (recorder_) wake = std::min(wake, recorder_->next_frame_due());
     if (mode() == Mode::running) {
       if (pacer_.unpaced() || pacer_.target(now) > model_->time()) {
         if (pacer_.backlog_seconds(model_->time(), now) > kMaxBacklogSeconds) {

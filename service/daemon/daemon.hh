@@ -20,6 +20,7 @@
 #include "daemon/daemon_options.hh"
 #include "daemon/pacer.hh"
 #include "daemon/sample_handoff.hh"
+#include "daemon/session_recorder.hh"
 #include "dds/command_validation.hh"
 #include "dds/participant.hh"
 #include "granflow.h"
@@ -51,6 +52,8 @@ class Daemon {
   void build_model(std::unique_ptr<RunModel> restored = nullptr);
   /// A checkpoint when one is due (or now, when `final`); a failure is logged, never fatal.
   void checkpoint(bool final);
+  /// The recording of --record (SessionRecorder), started once the model is built.
+  void start_recording();
   Mode mode() const;
   /// Steps once; a numerical failure switches to "failed".
   void step();
@@ -74,6 +77,7 @@ class Daemon {
   std::unique_ptr<RunModel> model_;
   std::unique_ptr<Checkpointer> checkpoints_;  ///< --checkpoint-every, or null
   std::vector<double> velocity_scratch_;  ///< cell-centre velocity of the frame being assembled
+  std::unique_ptr<SessionRecorder> recorder_;  ///< --record; null without
 
   // boundary state kept by the daemon
   bool paused_ = false;

@@ -50,6 +50,23 @@ void add_daemon_options(CLI::App& app, DaemonOptions& o) {
       ->check(CLI::ExistingFile);
   app.add_option("--duration", o.duration, "Stop after this sim time, tau (default: run until SIGINT/SIGTERM)")
       ->check(CLI::NonNegativeNumber);
+  app.add_option("--record", o.record,
+                 "Record the session to this HDF5 file (SWMR; frames, commands, status, state; docs/session.md)")
+      ->type_name("PATH.h5");
+  app.add_option("--record-hz", o.record_hz, "Recorded frames per wall second (default: --fields-hz)")
+      ->check(CLI::Range(0.01, 1000.0));
+  app.add_option("--record-particles-every", o.record_particles_every,
+                 "Particle snapshot (H5MD) every this much sim time, tau; 0 = none")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--record-max-mb", o.record_max_mb,
+                 "Start the next file (PATH-001.h5, ...) once a file passes this size, MB; 0 = no limit")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--record-max-seconds", o.record_max_seconds,
+                 "Start the next file after this many wall seconds per file; 0 = no limit")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
   app.add_option("--log-level", o.log_level, "Log level of all subsystems")
       ->capture_default_str()
       ->check(CLI::IsMember(log_level_names()));

@@ -24,6 +24,13 @@ struct DaemonOptions {
   std::string dds_config;           ///< TOML file with a [dds] table (docs/dds.md); "" = loopback only
   std::optional<double> duration;   ///< stop after this sim time, tau (scripted runs)
   std::string log_level = "info";
+
+  // Recording (docs/session.md, "granflowd recordings"); off without --record.
+  std::string record;                       ///< first file of the recording, e.g. run.h5; "" = none
+  std::optional<double> record_hz;          ///< frames per wall second; default fields_hz
+  double record_particles_every = 0;        ///< tau of sim time between particle snapshots; 0 = none
+  double record_max_mb = 0;                 ///< roll over past this file size, MB; 0 = no limit
+  double record_max_seconds = 0;            ///< roll over after this wall time per file, s; 0 = no limit
 };
 
 /// Adds the options to `app`, bound to `o`.

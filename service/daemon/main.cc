@@ -5,6 +5,8 @@
 //   deploy/netns-launch build/bin/granflowd --scene config/silo_seed.toml
 //   deploy/netns-launch build/bin/granflowd --restore checkpoints/checkpoint_step000012345_t20.0004.h5
 //
+//   deploy/netns-launch build/bin/granflowd --scene config/silo_seed.toml --record run.h5
+//
 // Exit codes (model/errors.hh): 0 after SIGINT/SIGTERM or --duration, 64
 // usage, 65 bad data file, 70 software / failed initial equilibrium, 74 io,
 // 78 bad scene or DDS config.
@@ -82,6 +84,9 @@ int main(int argc, char** argv) {
 
     std::signal(SIGINT, on_signal);
     std::signal(SIGTERM, on_signal);
+    // A file-size limit (RLIMIT_FSIZE) makes a write fail with EFBIG instead of
+    // killing the service: the recording reports it and the model carries on.
+    std::signal(SIGXFSZ, SIG_IGN);
     {
       granflow::Daemon daemon(o, scene, transport, std::move(restored.model));
       daemon.run(g_stop);

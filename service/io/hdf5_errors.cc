@@ -1,6 +1,5 @@
 #include "io/hdf5_errors.hh"
 
-#include <mutex>
 #include <vector>
 
 namespace granflow {
@@ -35,11 +34,13 @@ herr_t capture(hid_t stack, void* /*client*/) {
 }  // namespace
 
 void install_hdf5_error_handler() {
-  static std::once_flag once;
-  std::call_once(once, [] {
-    H5::Exception::dontPrint();
-    H5Eset_auto2(H5E_DEFAULT, capture, nullptr);
-  });
+  // The automatic error handler is per thread in a thread-safe HDF5 build
+  // (Debian's), so each thread that calls HDF5 installs it once.
+  thread_local bool installed = false;
+  if (installed) return;
+  installed = true;
+  H5::Exception::dontPrint();
+  H5Eset_auto2(H5E_DEFAULT, capture, nullptr);
 }
 
 std::string last_hdf5_error() { return g_last_error; }

@@ -12,7 +12,7 @@
 
 namespace granflow {
 
-/// Installs the quiet, capturing handler (once per process; later calls do nothing).
+/// Installs the quiet, capturing handler for the calling thread (later calls on it do nothing).
 void install_hdf5_error_handler();
 
 /// Text of the last HDF5 error stack seen by the handler on this thread (the failing

@@ -5,6 +5,9 @@
 #include <limits>
 #include <vector>
 
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <H5Cpp.h>
 
 #include "io/hdf5_errors.hh"
@@ -72,7 +75,7 @@ H5::DataSet create_series(H5::Group& group, const char* name, const H5::PredType
 }
 
 /// Grows `ds` to `index + 1` frames and writes frame `index` from `data` (of `mem`).
-void append_frame(H5::DataSet& ds, hsize_t index, const void* data, const H5::PredType& mem) {
+void append_frame(H5::DataSet& ds, hsize_t index, const void* data, const H5::DataType& mem) {
   H5::DataSpace current = ds.getSpace();
   const int rank = current.getSimpleExtentNdims();
   std::vector<hsize_t> dims(rank);
@@ -87,6 +90,91 @@ void append_frame(H5::DataSet& ds, hsize_t index, const void* data, const H5::Pr
   file_space.selectHyperslab(H5S_SELECT_SET, count.data(), start.data());
   H5::DataSpace mem_space(rank, count.data());
   ds.write(data, mem, mem_space, file_space);
+}
+
+constexpr hsize_t kTableChunk = 256;  // rows per chunk of /commands, /status, /state
+
+/// A fixed-length, NUL-padded string type of N bytes (N - 1 characters at most).
+H5::StrType fixed_string(size_t n) {
+  H5::StrType type(H5::PredType::C_S1, n);
+  type.setStrpad(H5T_STR_NULLPAD);
+  return type;
+}
+
+void write_fixed_string_attr(H5::H5Object& obj, const char* name, const std::string& value) {
+  const H5::StrType type = fixed_string(std::max<size_t>(1, value.size()));
+  std::string padded = value.empty() ? std::string(1, '\0') : value;
+  obj.createAttribute(name, type, H5::DataSpace(H5S_SCALAR)).write(type, padded.data());
+}
+
+#define GF_MEMBER(type, record, member, h5type) type.insertMember(#member, HOFFSET(record, member), h5type)
+
+H5::CompType command_type() {
+  H5::CompType t(sizeof(CommandRecord));
+  const auto& f64 = H5::PredType::NATIVE_DOUBLE;
+  GF_MEMBER(t, CommandRecord, wall_time, f64);
+  GF_MEMBER(t, CommandRecord, sim_time, f64);
+  GF_MEMBER(t, CommandRecord, source, fixed_string(64));
+  GF_MEMBER(t, CommandRecord, seq, H5::PredType::NATIVE_UINT64);
+  GF_MEMBER(t, CommandRecord, kind, H5::PredType::NATIVE_INT32);
+  GF_MEMBER(t, CommandRecord, push_speed, f64);
+  GF_MEMBER(t, CommandRecord, orifice_width, f64);
+  GF_MEMBER(t, CommandRecord, accepted, H5::PredType::NATIVE_UINT8);
+  GF_MEMBER(t, CommandRecord, reason, fixed_string(128));
+  return t;
+}
+
+H5::CompType status_type() {
+  H5::CompType t(sizeof(StatusRecord));
+  const auto& f64 = H5::PredType::NATIVE_DOUBLE;
+  const auto& u64 = H5::PredType::NATIVE_UINT64;
+  GF_MEMBER(t, StatusRecord, wall_time, f64);
+  GF_MEMBER(t, StatusRecord, sim_time, f64);
+  GF_MEMBER(t, StatusRecord, real_time_factor, f64);
+  GF_MEMBER(t, StatusRecord, tau_per_wall_second, f64);
+  GF_MEMBER(t, StatusRecord, requested_pace, f64);
+  GF_MEMBER(t, StatusRecord, continuum_steps, u64);
+  GF_MEMBER(t, StatusRecord, discrete_steps, u64);
+  GF_MEMBER(t, StatusRecord, particles, u64);
+  GF_MEMBER(t, StatusRecord, discharged, u64);
+  GF_MEMBER(t, StatusRecord, discharge_rate, f64);
+  GF_MEMBER(t, StatusRecord, field_frames, u64);
+  GF_MEMBER(t, StatusRecord, field_frames_skipped, u64);
+  GF_MEMBER(t, StatusRecord, health, fixed_string(16));
+  GF_MEMBER(t, StatusRecord, health_message, fixed_string(128));
+  return t;
+}
+
+H5::CompType state_type() {
+  H5::CompType t(sizeof(StateRecord));
+  const auto& f64 = H5::PredType::NATIVE_DOUBLE;
+  const auto& u8 = H5::PredType::NATIVE_UINT8;
+  GF_MEMBER(t, StateRecord, wall_time, f64);
+  GF_MEMBER(t, StateRecord, sim_time, f64);
+  GF_MEMBER(t, StateRecord, orifice_open, u8);
+  GF_MEMBER(t, StateRecord, orifice_width, f64);
+  GF_MEMBER(t, StateRecord, push_speed, f64);
+  GF_MEMBER(t, StateRecord, plate_height, f64);
+  GF_MEMBER(t, StateRecord, has_plate, u8);
+  GF_MEMBER(t, StateRecord, paused, u8);
+  GF_MEMBER(t, StateRecord, last_accepted_source, fixed_string(64));
+  GF_MEMBER(t, StateRecord, last_accepted_seq, H5::PredType::NATIVE_UINT64);
+  GF_MEMBER(t, StateRecord, last_rejected_source, fixed_string(64));
+  GF_MEMBER(t, StateRecord, last_rejected_seq, H5::PredType::NATIVE_UINT64);
+  GF_MEMBER(t, StateRecord, last_rejected_reason, fixed_string(128));
+  return t;
+}
+
+#undef GF_MEMBER
+
+/// An empty, extendible table [0] of the compound `mem` (stored packed).
+H5::DataSet create_table(H5::H5File& file, const char* name, const H5::CompType& mem) {
+  H5::CompType packed(H5Tcopy(mem.getId()));  // a copy: the copy constructor would share mem's type
+  packed.pack();
+  const hsize_t dims = 0, maxdims = H5S_UNLIMITED, chunk = kTableChunk;
+  H5::DSetCreatPropList props;
+  props.setChunk(1, &chunk);
+  return file.createDataSet(name, packed, H5::DataSpace(1, &dims, &maxdims), props);
 }
 
 }  // namespace
@@ -108,9 +196,17 @@ struct SessionWriter::Impl {
   long snapshots = 0;
   std::vector<int64_t> id_buffer;
 
+  // granflowd recordings only (recording):
+  bool recording = false;
+  H5::DataSet wall_time, commands, status, state;
+  H5::CompType command_mem = command_type(), status_mem = status_type(), state_mem = state_type();
+  long command_rows = 0, status_rows = 0, state_rows = 0;
+
   /// Every open dataset (to close them).
   std::vector<H5::DataSet*> datasets() {
     std::vector<H5::DataSet*> all{&time, &step, &phi, &velocity, &stress, &surface};
+    if (recording)
+      for (H5::DataSet* ds : {&wall_time, &commands, &status, &state}) all.push_back(ds);
     if (has_particles)
       for (H5::DataSet* ds : {&discharged, &particles_in, &position, &id, &diameter, &snap_step, &snap_time})
         all.push_back(ds);
@@ -169,7 +265,7 @@ void SessionWriter::Impl::create_particle_groups(const ParticleRecording& r) {
 }
 
 SessionWriter::SessionWriter(const std::string& path, const Grid& grid, const std::string& scene_toml,
-                             const ParticleRecording* particles)
+                             const ParticleRecording* particles, const RecordingInfo* recording)
     : impl_(std::make_unique<Impl>()) {
   install_hdf5_error_handler();
   impl_->path = path;
@@ -177,10 +273,21 @@ SessionWriter::SessionWriter(const std::string& path, const Grid& grid, const st
   VERIFY(grid.nx > 0 && grid.ny > 0 && grid.nz > 0, "session grid must have cells");
   hdf5_guard(path, "cannot create the session file", [&] {
     Impl& m = *impl_;
-    m.file = H5::H5File(path, H5F_ACC_TRUNC);
+    H5::FileAccPropList access;
+    // SWMR needs the 1.10 file format (and so a reader of HDF5 >= 1.10).
+    if (recording) access.setLibverBounds(H5F_LIBVER_LATEST, H5F_LIBVER_LATEST);
+    m.file = H5::H5File(path, H5F_ACC_TRUNC, H5::FileCreatPropList::DEFAULT, access);
     m.open = true;
     write_string_attr(m.file, "format", "granflow-session");
-    write_int_attr(m.file, "format_version", 1);
+    write_int_attr(m.file, "format_version", recording ? 2 : 1);
+    if (recording) {
+      m.recording = true;
+      write_fixed_string_attr(m.file, "writer", recording->writer);
+      write_fixed_string_attr(m.file, "unit", recording->unit);
+      write_double_attr(m.file, "bead_diameter", {recording->bead_diameter});
+      write_int_attr(m.file, "part", recording->part);
+      write_fixed_string_attr(m.file, "previous", recording->previous);
+    }
 
     H5::Group scene = m.file.createGroup("/scene");
     write_string_attr(scene, "toml", scene_toml);
@@ -209,12 +316,25 @@ SessionWriter::SessionWriter(const std::string& path, const Grid& grid, const st
     write_string_attr(m.stress, "units", "m g / d^2");
     write_string_attr(m.stress, "components", "xx yy zz yz xz xy (Cauchy, tensile positive)");
     write_string_attr(m.surface, "units", "d");
+    if (recording) {
+      m.wall_time = create_series(f, "wall_time", H5::PredType::IEEE_F64LE, {}, false);
+      write_string_attr(m.wall_time, "units", "s since the recording started");
+      m.commands = create_table(m.file, "/commands", m.command_mem);
+      m.status = create_table(m.file, "/status", m.status_mem);
+      m.state = create_table(m.file, "/state", m.state_mem);
+    }
     if (particles) {
       VERIFY(particles->max_particles >= 0, "negative particle count");
       m.create_particle_groups(*particles);
     }
     m.file.flush(H5F_SCOPE_GLOBAL);
   });
+  if (recording) {
+    // Everything exists now: from here on the file only grows (SWMR creates nothing).
+    hdf5_guard(path, "cannot start SWMR write mode", [&] {
+      if (H5Fstart_swmr_write(impl_->file.getId()) < 0) throw H5::FileIException("H5Fstart_swmr_write", "failed");
+    });
+  }
 }
 
 SessionWriter::~SessionWriter() {
@@ -225,6 +345,16 @@ SessionWriter::~SessionWriter() {
 }
 
 void SessionWriter::append(const FrameView& frame) {
+  VERIFY(!impl_->recording, "a recording's frames need their wall time");
+  append_frame_with(frame, nullptr);
+}
+
+void SessionWriter::append(const FrameView& frame, double wall_time) {
+  VERIFY(impl_->recording, "wall time given for a session that is not a recording");
+  append_frame_with(frame, &wall_time);
+}
+
+void SessionWriter::append_frame_with(const FrameView& frame, const double* wall_time) {
   Impl& m = *impl_;
   VERIFY(m.open, "append() on a closed session");
   const size_t n = m.grid.cells();
@@ -249,6 +379,12 @@ void SessionWriter::append(const FrameView& frame) {
       append_frame(m.particles_in, i, &frame.particles_in, H5::PredType::NATIVE_INT64);
     }
     append_frame(m.step, i, &frame.step, H5::PredType::NATIVE_INT64);
+    if (wall_time) {
+      // A recording flushes the frame before its time entry, so no reader (nor
+      // a file left by SIGKILL) ever has a time whose fields are not on disk.
+      append_frame(m.wall_time, i, wall_time, H5::PredType::NATIVE_DOUBLE);
+      m.file.flush(H5F_SCOPE_GLOBAL);
+    }
     append_frame(m.time, i, &frame.time, H5::PredType::NATIVE_DOUBLE);
     m.file.flush(H5F_SCOPE_GLOBAL);
   });
@@ -285,6 +421,33 @@ void SessionWriter::append_particles(double time, int64_t step, const Particles&
   ++m.snapshots;
 }
 
+void SessionWriter::append(const CommandRecord& row) {
+  Impl& m = *impl_;
+  VERIFY(m.open && m.recording, "append(CommandRecord) needs an open recording");
+  hdf5_guard(m.path, "cannot append to /commands", [&] { append_frame(m.commands, m.command_rows, &row, m.command_mem); });
+  ++m.command_rows;
+}
+
+void SessionWriter::append(const StatusRecord& row) {
+  Impl& m = *impl_;
+  VERIFY(m.open && m.recording, "append(StatusRecord) needs an open recording");
+  hdf5_guard(m.path, "cannot append to /status", [&] { append_frame(m.status, m.status_rows, &row, m.status_mem); });
+  ++m.status_rows;
+}
+
+void SessionWriter::append(const StateRecord& row) {
+  Impl& m = *impl_;
+  VERIFY(m.open && m.recording, "append(StateRecord) needs an open recording");
+  hdf5_guard(m.path, "cannot append to /state", [&] { append_frame(m.state, m.state_rows, &row, m.state_mem); });
+  ++m.state_rows;
+}
+
+void SessionWriter::flush() {
+  Impl& m = *impl_;
+  VERIFY(m.open, "flush() on a closed session");
+  hdf5_guard(m.path, "cannot flush the session file", [&] { m.file.flush(H5F_SCOPE_GLOBAL); });
+}
+
 void SessionWriter::close() {
   Impl& m = *impl_;
   if (!m.open) return;
@@ -295,8 +458,43 @@ void SessionWriter::close() {
   });
 }
 
+void SessionWriter::abandon() {
+  Impl& m = *impl_;
+  if (!m.open) return;
+  m.open = false;
+  void* handle = nullptr;
+  // The sec2 driver (HDF5's default) hands out its int file descriptor; it now
+  // points to /dev/null (writes vanish, no size limit applies), so the close
+  // below, and anything HDF5 still had to write, cannot reach the file.
+  if (H5Fget_vfd_handle(m.file.getId(), H5P_DEFAULT, &handle) >= 0 && handle) {
+    const int fd = *static_cast<int*>(handle);
+    const int null_fd = ::open("/dev/null", O_RDWR | O_CLOEXEC);
+    if (null_fd >= 0) {
+      ::dup2(null_fd, fd);  // drops the file's last reference
+      ::close(null_fd);
+    }
+  }
+  try {
+    for (H5::DataSet* ds : m.datasets()) ds->close();
+    m.file.close();
+  } catch (const H5::Exception&) {
+    // A file whose close failed must not be closed again (HDF5 1.10 crashes
+    // on the second try): a leaked reference keeps the destructor from it.
+    static std::vector<std::unique_ptr<H5::H5File>>* leaked = new std::vector<std::unique_ptr<H5::H5File>>;
+    leaked->push_back(std::make_unique<H5::H5File>(m.file));
+  }
+}
+
 long SessionWriter::frames() const { return impl_->frames; }
 long SessionWriter::snapshots() const { return impl_->snapshots; }
+long SessionWriter::rows(const char* table) const {
+  const std::string t = table;
+  if (t == "commands") return impl_->command_rows;
+  if (t == "status") return impl_->status_rows;
+  if (t == "state") return impl_->state_rows;
+  VERIFY(false, "no such table");
+  return 0;
+}
 const std::string& SessionWriter::path() const { return impl_->path; }
 
 }  // namespace granflow

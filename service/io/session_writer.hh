@@ -36,9 +36,19 @@
 // order, follow a particle by its id). Values are chunked one snapshot per
 // chunk and compressed; step and time are written last, then the file is
 // flushed, so the length of .../position/time counts the complete snapshots.
+//
+// A granflowd recording (a RecordingInfo given) is format_version 2 (docs/session.md,
+// "Recordings"): root attrs writer, unit, bead_diameter, part, previous;
+// /frames/wall_time [T] float64 s (written with the fields, before time); the
+// compound tables /commands, /status, /state (CommandRecord, StatusRecord,
+// StateRecord). The file is created with the 1.10 format, every object is made
+// first, then SWMR write mode starts (H5Fstart_swmr_write), so a reader opened
+// with H5F_ACC_SWMR_READ follows it while it grows.
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
+#include <cstring>
 #include <memory>
 #include <span>
 #include <string>
@@ -69,13 +79,77 @@ struct ParticleRecording {
   std::string creator_version = ""; ///< /h5md/creator version (granflow's)
 };
 
+/// What makes a session a granflowd recording (format_version 2, SWMR).
+struct RecordingInfo {
+  std::string writer = "granflowd";  ///< root attr writer
+  std::string unit;                  ///< root attr unit: the silo's name
+  double bead_diameter = 0;          ///< root attr bead_diameter, m
+  int part = 0;                      ///< root attr part: 0 for the first file, then 1, 2, ...
+  std::string previous;              ///< root attr previous: file name of the part before, "" for the first
+};
+
+/// Fixed-length text fields of the recorded tables: NUL-padded, cut to fit.
+template <size_t N>
+struct FixedText {
+  char text[N] = {};
+  void set(const std::string& s) {
+    std::fill(text, text + N, '\0');
+    s.copy(text, std::min(s.size(), N - 1));  // keeps a NUL at the end
+  }
+  std::string str() const { return std::string(text, strnlen(text, N)); }
+};
+
+/// One row of /commands: a BoundaryCommand the daemon received and its fate.
+struct CommandRecord {
+  double wall_time = 0;        ///< s since the recording started
+  double sim_time = 0;         ///< tau: when it was applied (or rejected)
+  FixedText<64> source;
+  uint64_t seq = 0;
+  int32_t kind = 0;            ///< granflow::CommandKind value
+  double push_speed = 0;       ///< sqrt(g d)
+  double orifice_width = 0;    ///< d
+  uint8_t accepted = 0;        ///< 1 accepted, 0 rejected
+  FixedText<128> reason;       ///< why it was rejected; "" when accepted
+};
+
+/// One row of /status: a Status the daemon published (without the phase seconds).
+struct StatusRecord {
+  double wall_time = 0;        ///< s since the recording started
+  double sim_time = 0;         ///< tau
+  double real_time_factor = 0;
+  double tau_per_wall_second = 0;
+  double requested_pace = 0;
+  uint64_t continuum_steps = 0, discrete_steps = 0, particles = 0, discharged = 0;
+  double discharge_rate = 0;   ///< particles per tau
+  uint64_t field_frames = 0, field_frames_skipped = 0;
+  FixedText<16> health;
+  FixedText<128> health_message;
+};
+
+/// One row of /state: a BoundaryState the daemon published.
+struct StateRecord {
+  double wall_time = 0;        ///< s since the recording started
+  double sim_time = 0;         ///< tau
+  uint8_t orifice_open = 0;
+  double orifice_width = 0;    ///< d
+  double push_speed = 0;       ///< sqrt(g d)
+  double plate_height = 0;     ///< d
+  uint8_t has_plate = 0, paused = 0;
+  FixedText<64> last_accepted_source;
+  uint64_t last_accepted_seq = 0;
+  FixedText<64> last_rejected_source;
+  uint64_t last_rejected_seq = 0;
+  FixedText<128> last_rejected_reason;
+};
+
 class SessionWriter {
  public:
   /// Creates (or truncates) `path` and writes /scene and /grid and the empty
   /// series. Throws OutputError naming the path and the HDF5 cause.
   /// With `particles`, the coupled-run series and the H5MD particle groups too.
+  /// With `recording`, a granflowd recording (format 2, the tables, SWMR write mode).
   SessionWriter(const std::string& path, const Grid& grid, const std::string& scene_toml,
-                const ParticleRecording* particles = nullptr);
+                const ParticleRecording* particles = nullptr, const RecordingInfo* recording = nullptr);
   /// Closes the file (errors at this point are swallowed; call close() to see them).
   ~SessionWriter();
   SessionWriter(const SessionWriter&) = delete;
@@ -85,6 +159,17 @@ class SessionWriter {
   /// surface), 3 cells() (velocity) and 6 cells() (stress) values; throws
   /// std::logic_error if not, OutputError on an HDF5 failure.
   void append(const FrameView& frame);
+  /// A recording's append: the frame and its wall time (s since the recording
+  /// started) in /frames/wall_time. Only for a session made with a RecordingInfo.
+  void append(const FrameView& frame, double wall_time);
+
+  /// Appends one row to /commands, /status or /state (recordings only; std::logic_error
+  /// otherwise). Not flushed: flush() after a batch (append() flushes too).
+  void append(const CommandRecord& row);
+  void append(const StatusRecord& row);
+  void append(const StateRecord& row);
+  /// Flushes the file (OutputError on failure).
+  void flush();
 
   /// Appends one particle snapshot at `time` (tau) and continuum `step`, and
   /// flushes. Only for a session made with a ParticleRecording, and at most
@@ -94,11 +179,21 @@ class SessionWriter {
   /// Flushes and closes the file; further append() calls are errors. Idempotent.
   void close();
 
+  /// After a failed write: cuts the file off without writing anything more to
+  /// it. The file descriptor HDF5 holds is replaced by a read-only /dev/null, so
+  /// neither a later flush, nor the close, nor HDF5's cleanup at exit can
+  /// overwrite what is on disk (the file keeps the state of its last
+  /// successful flush). Further calls are errors; close() then does nothing.
+  void abandon();
+
   long frames() const;              ///< frames appended so far
   long snapshots() const;           ///< particle snapshots appended so far
+  long rows(const char* table) const;  ///< rows appended to "commands", "status" or "state"
   const std::string& path() const;  ///< the session file
 
  private:
+  void append_frame_with(const FrameView& frame, const double* wall_time);
+
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };

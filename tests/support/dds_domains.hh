@@ -45,6 +45,13 @@ inline constexpr int granctl_daemon_invalid = 154;
 inline constexpr int granctl_daemon_concurrent = 155;
 inline constexpr int granctl_daemon_killed = 156;
 
+// granflowd --record (tests/integration/daemon_recording_test.cc).
+inline constexpr int recording_tables = 160;
+inline constexpr int recording_rollover = 161;
+inline constexpr int recording_sigkill = 162;
+inline constexpr int recording_unwritable = 163;
+inline constexpr int recording_size_limit = 164;
+
 // granreplay (tests/integration/granreplay_test.cc): 180-189.
 inline constexpr int granreplay_frames = 180;
 inline constexpr int granreplay_control = 181;

@@ -308,3 +308,129 @@ TEST(SessionWriter, KilledWriterLeavesTheFlushedSnapshots) {
 
 }  // namespace
 }  // namespace granflow
+
+// ---------------------------------------------------------------- granflowd recordings (format 2, SWMR)
+
+namespace granflow {
+namespace {
+
+void append_recorded(SessionWriter& w, const Grid& g, int f) {
+  const Fields x = make_fields(g, f);
+  w.append({.time = 0.25 * f, .step = 1000L * f + 7, .phi = x.phi, .velocity = x.velocity, .stress = x.stress,
+            .surface = x.surface},
+           0.5 * f + 0.125);
+}
+
+TEST(SessionWriterRecording, TablesAttrsAndAReaderThatFollows) {
+  test::TempDir tmp;
+  const std::string path = tmp.file("rec.h5");
+  const Grid g = small_grid();
+  RecordingInfo info{.writer = "granflowd", .unit = "north", .bead_diameter = 0.006, .part = 2, .previous = "rec-001.h5"};
+  SessionWriter w(path, g, "x", nullptr, &info);
+  append_recorded(w, g, 0);
+
+  H5::H5File live(path, H5F_ACC_RDONLY | H5F_ACC_SWMR_READ);  // while the writer has it open
+  H5::DataSet time = live.openDataSet("/frames/time");
+  EXPECT_EQ(test::dims(time)[0], 1u);
+
+  CommandRecord c;
+  c.wall_time = 1.5;
+  c.sim_time = 0.75;
+  c.source.set(std::string(100, 's'));  // cut to 63 characters
+  c.seq = 42;
+  c.kind = 2;
+  c.push_speed = -0.25;
+  c.accepted = 0;
+  c.reason.set("outside [0, 2] d");
+  w.append(c);
+  StatusRecord s;
+  s.health.set("lagging");
+  s.discharged = 99;
+  w.append(s);
+  StateRecord b;
+  b.orifice_open = 1;
+  b.last_rejected_reason.set("no");
+  w.append(b);
+  append_recorded(w, g, 1);
+  append_recorded(w, g, 2);
+
+  ASSERT_GE(H5Drefresh(time.getId()), 0);
+  EXPECT_EQ(test::dims(time)[0], 3u);
+  EXPECT_EQ(test::read_all(time), (std::vector<double>{0, 0.25, 0.5}));
+  H5::DataSet live_commands = live.openDataSet("/commands");
+  ASSERT_GE(H5Drefresh(live_commands.getId()), 0);
+  EXPECT_EQ(test::dims(live_commands)[0], 1u);
+  live.close();
+  w.close();
+
+  H5::H5File f(path, H5F_ACC_RDONLY);
+  EXPECT_EQ(test::int_attr(f, "format_version"), 2);
+  EXPECT_EQ(test::string_attr(f, "writer"), "granflowd");
+  EXPECT_EQ(test::string_attr(f, "unit"), "north");
+  EXPECT_EQ(test::string_attr(f, "previous"), "rec-001.h5");
+  EXPECT_EQ(test::int_attr(f, "part"), 2);
+  EXPECT_EQ(test::double_attr(f, "bead_diameter")[0], 0.006);
+  EXPECT_EQ(test::read_all(f.openDataSet("/frames/wall_time")), (std::vector<double>{0.125, 0.625, 1.125}));
+
+  // The compound members by name, read with the reader's own types.
+  H5::DataSet commands = f.openDataSet("/commands");
+  struct Row {
+    uint64_t seq;
+    char source[64];
+    char reason[128];
+    double push_speed;
+    uint8_t accepted;
+  } row{};
+  H5::CompType t(sizeof(Row));
+  t.insertMember("seq", HOFFSET(Row, seq), H5::PredType::NATIVE_UINT64);
+  t.insertMember("source", HOFFSET(Row, source), H5::StrType(H5::PredType::C_S1, 64));
+  t.insertMember("reason", HOFFSET(Row, reason), H5::StrType(H5::PredType::C_S1, 128));
+  t.insertMember("push_speed", HOFFSET(Row, push_speed), H5::PredType::NATIVE_DOUBLE);
+  t.insertMember("accepted", HOFFSET(Row, accepted), H5::PredType::NATIVE_UINT8);
+  commands.read(&row, t);
+  EXPECT_EQ(row.seq, 42u);
+  EXPECT_EQ(std::string(row.source, strnlen(row.source, 64)), std::string(63, 's'));
+  EXPECT_EQ(std::string(row.reason), "outside [0, 2] d");
+  EXPECT_EQ(row.push_speed, -0.25);
+  EXPECT_EQ(row.accepted, 0);
+  H5::CompType member_names = commands.getCompType();
+  std::vector<std::string> names;
+  for (int i = 0; i < member_names.getNmembers(); ++i) names.push_back(member_names.getMemberName(i));
+  EXPECT_EQ(names, (std::vector<std::string>{"wall_time", "sim_time", "source", "seq", "kind", "push_speed",
+                                             "orifice_width", "accepted", "reason"}));
+  EXPECT_EQ(test::dims(f.openDataSet("/status"))[0], 1u);
+  EXPECT_EQ(test::dims(f.openDataSet("/state"))[0], 1u);
+}
+
+TEST(SessionWriterRecording, AbandonedFileKeepsItsFlushedFrames) {
+  test::TempDir tmp;
+  const std::string path = tmp.file("abandoned.h5");
+  const Grid g = small_grid();
+  RecordingInfo info;
+  {
+    SessionWriter w(path, g, "x", nullptr, &info);
+    append_recorded(w, g, 0);
+    append_recorded(w, g, 1);
+    w.abandon();
+    EXPECT_THROW(append_recorded(w, g, 2), std::logic_error);
+  }  // the destructor writes nothing either
+  // The writer's flag is still set (never closed): a SWMR reader opens it as it is.
+  H5::H5File f(path, H5F_ACC_RDONLY | H5F_ACC_SWMR_READ);
+  EXPECT_EQ(test::read_all(f.openDataSet("/frames/time")), (std::vector<double>{0, 0.25}));
+  const std::vector<double> phi = test::read_all(f.openDataSet("/frames/phi"));
+  ASSERT_EQ(phi.size(), 2 * g.cells());
+  EXPECT_FLOAT_EQ(phi.back(), static_cast<float>(value(1, g.cells() - 1, 0, 1)));
+}
+
+TEST(SessionWriterRecording, PlainSessionsCannotTakeRecordingRows) {
+  test::TempDir tmp;
+  const Grid g = small_grid();
+  SessionWriter w(tmp.file("plain.h5"), g, "x");
+  EXPECT_THROW(w.append(CommandRecord{}), std::logic_error);
+  const Fields x = make_fields(g, 0);
+  EXPECT_THROW(w.append({.phi = x.phi, .velocity = x.velocity, .stress = x.stress, .surface = x.surface}, 1.0),
+               std::logic_error);
+}
+
+}  // namespace
+}  // namespace granflow
