@@ -115,7 +115,8 @@ void Daemon::start_recording() {
                     .hz = options_.record_hz.value_or(options_.fields_hz),
                     .particles_every = options_.record_particles_every,
                     .max_mb = options_.record_max_mb,
-                    .max_seconds = options_.record_max_seconds};
+                    .max_seconds = options_.record_max_seconds,
+                    .on_file_closed = {}};  // a closed file's sidecar goes here
   std::optional<ParticleRecording> particles;
   if (model_->coupled()) {
     particles.emplace();

@@ -240,10 +240,15 @@ void SessionRecorder::close_part() {
     return;
   }
   writer_.reset();
-  logger("io")->info("closed {}: {} frames, {} snapshots; {:.3g} ms per frame written", path, frames,
-                     snapshots, frames > 0 ? 1e3 * write_seconds_ / frames : 0.0);
-  // XDMF sidecar point: the part at `path` is complete and closed.
-  if (on_file_closed) on_file_closed(path);
+  logger("io")->info("closed {}: {} frames, {} snapshots", path, frames, snapshots);
+  // on_file_closed: the part at `path` is complete and closed (XDMF sidecar point).
+  if (options_.on_file_closed) {
+    try {
+      options_.on_file_closed(path);
+    } catch (const std::exception& e) {
+      logger("io")->error("after closing {}: {}", path, e.what());
+    }
+  }
 }
 
 void SessionRecorder::next_part() {
@@ -339,6 +344,11 @@ void SessionRecorder::loop() {
     ensure_open();  // a recording with nothing in it is still a session file
     close_part();
   }
+  const uint64_t n = frames_written_;
+  logger("io")->info("recording: {} frames written ({} dropped); the step loop spent {:.3g} ms per frame handing "
+                     "them over, the writer thread {:.3g} ms per frame writing and flushing",
+                     n, frames_dropped_.load(), n > 0 ? 1e3 * loop_seconds_.load() / n : 0.0,
+                     n > 0 ? 1e3 * write_seconds_ / n : 0.0);
   if (rows_dropped_ > 0 || frames_dropped_ > 0)
     logger("io")->warn("recording dropped {} frames/snapshots and {} rows at the handoff (the writer was behind)",
                        frames_dropped_.load(), rows_dropped_.load());

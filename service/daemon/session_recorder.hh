@@ -53,6 +53,9 @@ struct RecorderOptions {
   double particles_every = 0;   ///< tau of sim time between particle snapshots; 0 = none
   double max_mb = 0;            ///< roll over once a part's file passes this many MB (1e6 bytes); 0 = no limit
   double max_seconds = 0;       ///< roll over after this many wall seconds per part; 0 = no limit
+  /// Called in the writer thread after each part's file is closed (rollover
+  /// and the end), with its path: the place for a finished file's XDMF sidecar.
+  std::function<void(const std::string& path)> on_file_closed;
 };
 
 /// The file name of part `part` of a recording at `path`: part 0 is `path`,
@@ -97,9 +100,6 @@ class SessionRecorder {
   uint64_t frames_dropped() const { return frames_dropped_; }  ///< frames (and snapshots) dropped at the handoff
   double loop_seconds() const { return loop_seconds_; }       ///< wall seconds the step loop spent in tick()
 
-  /// Called in the writer thread after each part's file is closed (rollover
-  /// and the end), with its path: where the XDMF sidecar is written.
-  std::function<void(const std::string& path)> on_file_closed;
 
  private:
   struct FrameItem {
