@@ -57,6 +57,11 @@ double SessionRecorder::wall_now() const { return std::chrono::duration<double>(
 
 // ---------------------------------------------------------------- the loop's side
 
+bool SessionRecorder::has_room() const {
+  std::lock_guard lock(mutex_);
+  return pending_frames_ < kMaxPendingFrames;
+}
+
 bool SessionRecorder::push(Item item, bool frame) {
   {
     std::lock_guard lock(mutex_);
@@ -105,7 +110,9 @@ void SessionRecorder::tick(const RunModel& model, bool model_ok, Clock::time_poi
     last_step_ = step;
     last_time_ = time;
   }
-  if (options_.particles_every > 0 && model.particles() && time >= next_snapshot_ - 1e-9 * options_.particles_every) {
+  // A snapshot that finds the handoff full waits for the next pass (late, not lost).
+  if (options_.particles_every > 0 && model.particles() && time >= next_snapshot_ - 1e-9 * options_.particles_every &&
+      has_room()) {
     const Particles& p = *model.particles();
     SnapshotItem s;
     s.time = time;
@@ -115,8 +122,7 @@ void SessionRecorder::tick(const RunModel& model, bool model_ok, Clock::time_poi
     s.particles.z = p.z;
     s.particles.diameter = p.diameter;
     s.particles.id = p.id;
-    push(std::move(s), true);
-    next_snapshot_ = (std::floor(time / options_.particles_every + 1e-9) + 1) * options_.particles_every;
+    if (push(std::move(s), true)) next_snapshot_ = (std::floor(time / options_.particles_every + 1e-9) + 1) * options_.particles_every;
   }
   loop_seconds_.store(loop_seconds_.load() + std::chrono::duration<double>(Clock::now() - start).count());
 }

@@ -5,8 +5,8 @@
 // time), and a row for every command's fate, every Status and every
 // BoundaryState. A writer thread makes every HDF5 call (create, append,
 // flush, rollover, close), so a slow or full disk never stalls the steps.
-// The handoff is bounded: a frame or snapshot offered while
-// kMaxPendingFrames are not yet written is dropped and counted (rows are small and kept,
+// The handoff is bounded: a frame offered while kMaxPendingFrames are not
+// yet written is dropped and counted (a snapshot waits for the next pass) (rows are small and kept,
 // up to kMaxPendingRows).
 //
 // Crash safety: per frame the fields (and wall_time, step, counts) are
@@ -97,7 +97,7 @@ class SessionRecorder {
   /// "recording PATH" (the part being written) or "failed: reason".
   std::string description() const;
   uint64_t frames_written() const { return frames_written_; }  ///< frames flushed to disk, all parts
-  uint64_t frames_dropped() const { return frames_dropped_; }  ///< frames (and snapshots) dropped at the handoff
+  uint64_t frames_dropped() const { return frames_dropped_; }  ///< frames dropped at the handoff (writer behind)
   double loop_seconds() const { return loop_seconds_; }       ///< wall seconds the step loop spent in tick()
 
 
@@ -118,6 +118,7 @@ class SessionRecorder {
   double wall_now() const;
   /// Queues `item` for the writer thread; false if it was dropped (full, or failed).
   bool push(Item item, bool frame);
+  bool has_room() const;  ///< whether a frame or snapshot would be taken now
 
   // writer thread
   void loop();

@@ -213,7 +213,11 @@ TEST(DaemonRecording, CommandsStatusStateAndALiveSwmrReader) {
   const auto snap_time = granflow::test::read_all(f.openDataSet("/particles/all/position/time"));
   ASSERT_GE(snap_time.size(), 2u);
   EXPECT_EQ(snap_time[0], 0.0);
-  for (size_t i = 1; i < snap_time.size(); ++i) EXPECT_NEAR(snap_time[i] - snap_time[i - 1], 0.5, 0.05);
+  // None skipped: snapshot k at 0.5 k tau or a little later (one waits while the writer is busy).
+  for (size_t k = 1; k < snap_time.size(); ++k) {
+    EXPECT_GE(snap_time[k], 0.5 * k - 1e-9) << k;
+    EXPECT_LT(snap_time[k], 0.5 * (k + 1)) << k;
+  }
   std::printf("recorded %zu frames, %zu snapshots, %zu status and %zu state rows over %.2f s\n", time.size(),
               snap_time.size(), health.size(), orifice_open.size(), wall.back());
 }
@@ -287,6 +291,8 @@ TEST(DaemonRecording, SigkillLosesAtMostTheFramesInFlight) {
     const uint64_t want = 10 + 7 * round;
     auto status = client.wait_status(30, [&](const granflow::Status& s) { return s.recorded_frames() >= want; });
     ASSERT_TRUE(status) << daemon->err();
+    // Not always right after a Status: 0, 13 and 26 ms later (a 25 Hz frame takes 40 ms).
+    std::this_thread::sleep_for(std::chrono::milliseconds(13 * round));
     daemon->signal(SIGKILL);
     ASSERT_TRUE(daemon->wait_for(10));
     const std::string log = daemon->err();
