@@ -352,3 +352,37 @@ TEST(Checkpoint, KilledWhileWritingLeavesNoBrokenCheckpoint) {
 
 }  // namespace
 }  // namespace granflow
+
+namespace granflow {
+namespace {
+
+TEST(Checkpoint, BadScheduleOrCheckpointDirIsAClearError) {
+  test::TempDir tmp;
+  const std::string column = GRANFLOW_SOURCE_DIR "/config/tests/column_small.toml";
+  const std::vector<std::pair<std::string, std::string>> schedules{
+      {"[[command]]\nt = -1\npush_speed = 0.1\n", "t must be a number >= 0"},
+      {"[[command]]\nt = 1\npush_speed = 0.1\nspeed = 2\n", "unknown key 'speed'"},
+      {"[[command]]\nt = 1\norifice = \"ajar\"\n", "orifice must be \"open\" or \"closed\""},
+      {"[[command]]\nt = 1\n", "sets nothing"},
+      {"[[command]]\norifice_width = 3\n", "no t"},
+      {"[command]\nt = 1\n", "array of tables"},
+      {"[[command]\n", "TOML syntax error"},
+  };
+  for (const auto& [text, message] : schedules) {
+    SCOPED_TRACE(text);
+    const std::string file = tmp.write("schedule.toml", text);
+    const auto r = granflow({"run", column, "--duration", "0.1", "-q", "--schedule", file});
+    EXPECT_EQ(r.exit_code, 78) << r.err;
+    EXPECT_NE(r.err.find(message), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("schedule.toml:"), std::string::npos) << "names the file and line: " << r.err;
+  }
+  // A checkpoint directory that cannot be made (under a regular file): an I/O error, exit 74.
+  const std::string file = tmp.write("plain", "x");
+  const auto r = granflow({"run", column, "--duration", "0.1", "-q", "--checkpoint-every", "0.05", "--checkpoint-dir",
+                           file + "/ckpt"});
+  EXPECT_EQ(r.exit_code, 74) << r.err;
+  EXPECT_NE(r.err.find("cannot create the checkpoint directory"), std::string::npos) << r.err;
+}
+
+}  // namespace
+}  // namespace granflow
