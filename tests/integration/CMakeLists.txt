@@ -91,6 +91,20 @@ gtest_discover_tests(granctl_daemon_tests DISCOVERY_MODE PRE_TEST
 # granreplay as a real child process (with granflow run making its sessions,
 # granctl controlling and reading it, and an in-test subscriber), serially:
 # it times frames. In a private network namespace.
+# make_v2_session.py needs h5py (Debian's python3-h5py): the first python3
+# that imports it (a python3 ahead of Debian's on the PATH, e.g. pyenv's, may not).
+set(H5PY_PYTHON3 "")
+foreach(candidate ${Python3_EXECUTABLE} /usr/bin/python3)
+  if(NOT H5PY_PYTHON3)
+    execute_process(COMMAND ${candidate} -c "import h5py" RESULT_VARIABLE h5py_rc OUTPUT_QUIET ERROR_QUIET)
+    if(h5py_rc EQUAL 0)
+      set(H5PY_PYTHON3 ${candidate})
+    endif()
+  endif()
+endforeach()
+if(NOT H5PY_PYTHON3)
+  message(FATAL_ERROR "no python3 with h5py (install python3-h5py: deploy/install-deps.sh)")
+endif()
 add_executable(granreplay_tests granreplay_test.cc)
 target_compile_definitions(granreplay_tests PRIVATE
   GRANREPLAY_BIN="$<TARGET_FILE:granreplay>"
@@ -98,7 +112,7 @@ target_compile_definitions(granreplay_tests PRIVATE
   GRANFLOW_BIN="$<TARGET_FILE:granflow>"
   GRANFLOWD_BIN="$<TARGET_FILE:granflowd>"
   GRANFLOW_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
-  PYTHON3="${Python3_EXECUTABLE}")
+  PYTHON3="${H5PY_PYTHON3}")
 target_link_libraries(granreplay_tests PRIVATE granflow_dds granflow_test_support GTest::gtest_main)
 add_dependencies(granreplay_tests granreplay granctl granflow granflowd)
 set_target_properties(granreplay_tests PROPERTIES
