@@ -196,6 +196,17 @@ std::unique_ptr<ChildProcess> start_replay(std::vector<std::string> args) {
   return std::make_unique<ChildProcess>(args);
 }
 
+/// Starts the clock of a replay started with --wait-for-reader --start-paused
+/// once `recorder` is matched from its side too (discovery is asymmetric: a
+/// frame written before the reader has matched the writer is lost to it),
+/// by `granctl replay resume`.
+void resume_when_matched(FrameRecorder& recorder, ChildProcess& replay, const std::string& unit, int domain) {
+  ASSERT_TRUE(recorder.wait_for_writer(30)) << replay.err();
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));  // granreplay's side of the match
+  const auto r = granctl(granctl_args(unit, domain, 20, {"replay", "resume"})).result;
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err << replay.err();
+}
+
 /// Ends a replay with SIGTERM and checks it stops cleanly (exit 0) within a few seconds.
 void stop_replay(ChildProcess& replay) {
   replay.signal(SIGTERM);
@@ -219,10 +230,12 @@ void make_v2(const std::string& v1, const std::string& v2) {
 TEST(GranreplayPlay, FramesAreByteEqualAtTheScaledTimingForTwoRates) {
   TempDir tmp;
   const std::string session = tmp.file("run.h5");
-  ASSERT_NO_FATAL_FAILURE(make_session(session, 20, 0.1));
+  ASSERT_NO_FATAL_FAILURE(make_session(session, 20, 0.2));
   const std::vector<double> times = frame_times(session);
   ASSERT_EQ(times.size(), 20u);
-  const double bead = 2.5;  // m: 0.505 s per tau, so a frame every 50 ms at rate 1
+  // m: 0.505 s per tau, so a frame every 101 ms at rate 1, 25 ms at rate 4
+  // (frames are keep-last 1: much faster and a loaded machine drops some, as from the daemon).
+  const double bead = 2.5;
   const double spt = seconds_per_tau(bead);
   std::vector<std::vector<unsigned char>> expected;
   for (size_t i = 0; i < times.size(); ++i) expected.push_back(serialized(frame_from_file(session, i, "replay1")));
@@ -233,7 +246,9 @@ TEST(GranreplayPlay, FramesAreByteEqualAtTheScaledTimingForTwoRates) {
     FrameRecorder recorder(participant, "replay1");
     auto replay = start_replay({"play", session, "--unit", "replay1", "--domain",
                                 std::to_string(domain::granreplay_frames), "--rate", std::to_string(rate),
-                                "--bead-diameter", std::to_string(bead), "--wait-for-reader", "--quiet"});
+                                "--bead-diameter", std::to_string(bead), "--wait-for-reader", "--start-paused",
+                                "--quiet"});
+    ASSERT_NO_FATAL_FAILURE(resume_when_matched(recorder, *replay, "replay1", domain::granreplay_frames));
     const double expected_span = (times.back() - times.front()) * spt / rate;
     ASSERT_TRUE(recorder.wait_for(20, 30 + 2 * expected_span)) << recorder.count() << " frames\n" << replay->err();
     const auto rc = replay->wait_for(10);
@@ -390,7 +405,9 @@ TEST(GranreplayPlay, V2RecordingIsTimedByWallTimeAndRepublishesStatusAndState) {
   Participant participant(d, "replay_test", {});
   FrameRecorder recorder(participant, "recorded");  // the file's unit
   granflow::test::DaemonClient client(d, "recorded");
-  auto replay = start_replay({"play", v2, "--domain", std::to_string(d), "--rate", "1", "--wait-for-reader", "--quiet"});
+  auto replay = start_replay(
+      {"play", v2, "--domain", std::to_string(d), "--rate", "1", "--wait-for-reader", "--start-paused", "--quiet"});
+  ASSERT_NO_FATAL_FAILURE(resume_when_matched(recorder, *replay, "recorded", d));
   ASSERT_TRUE(recorder.wait_for(12, 30)) << recorder.count() << "\n" << replay->err();
   const auto rc = replay->wait_for(10);
   ASSERT_TRUE(rc) << replay->err();
