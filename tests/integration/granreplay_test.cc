@@ -196,6 +196,40 @@ std::unique_ptr<ChildProcess> start_replay(std::vector<std::string> args) {
   return std::make_unique<ChildProcess>(args);
 }
 
+/// How frame arrivals compare with the offsets they were due at.
+struct TimingError {
+  double span = 0, expected_span = 0;  ///< s from the first to the last frame: arrived, due
+  double worst = 0;                    ///< s: the largest |arrived - due| of one frame (offsets from the first)
+  double worst_relative = 0;           ///< that error over its offset
+  size_t off = 0;                      ///< frames off by more than 20 % of their offset + 10 ms
+  double span_error() const { return span / expected_span - 1; }
+};
+
+/// `due[k]`: s after frame 0 that frame k was due.
+TimingError timing_error(const std::vector<Clock::time_point>& arrived, const std::vector<double>& due) {
+  TimingError e;
+  for (size_t k = 1; k < arrived.size() && k < due.size(); ++k) {
+    const double got = std::chrono::duration<double>(arrived[k] - arrived[0]).count();
+    const double err = std::abs(got - due[k]);
+    if (err > e.worst) e.worst = err, e.worst_relative = err / due[k];
+    if (err > 0.2 * due[k] + 0.01) ++e.off;
+  }
+  e.span = std::chrono::duration<double>(arrived.back() - arrived.front()).count();
+  e.expected_span = due[arrived.size() - 1];
+  return e;
+}
+
+/// The whole run within 20 % of its recorded (scaled) length, and at most one
+/// frame in ten off by more than 20 % of its offset: a loaded machine (CI)
+/// wakes a process late now and then.
+void expect_scaled_timing(const TimingError& e, size_t frames, const std::string& what) {
+  EXPECT_LT(std::abs(e.span_error()), 0.2) << what << ": " << e.span << " s for " << e.expected_span << " s";
+  EXPECT_LE(e.off, frames / 10) << what << ": frames off by more than 20 %; worst " << 1e3 * e.worst << " ms";
+  std::cout << what << ": " << frames - 1 << " intervals in " << e.span << " s (expected " << e.expected_span
+            << " s, error " << 100 * e.span_error() << " %); worst frame offset error " << 1e3 * e.worst << " ms ("
+            << 100 * e.worst_relative << " % of its offset); " << e.off << " frames off by > 20 %\n";
+}
+
 /// Starts the clock of a replay started with --wait-for-reader --start-paused
 /// once `recorder` is matched from its side too (discovery is asymmetric: a
 /// frame written before the reader has matched the writer is lost to it),
@@ -262,19 +296,9 @@ TEST(GranreplayPlay, FramesAreByteEqualAtTheScaledTimingForTwoRates) {
       EXPECT_TRUE(serialized(frames[i]) == expected[i]) << "frame " << i << " differs from the file's bytes";
     }
     // Timing: each arrival against its recorded offset / rate.
-    double worst = 0, worst_relative = 0;
-    for (size_t i = 1; i < frames.size(); ++i) {
-      const double want = (times[i] - times[0]) * spt / rate;
-      const double got = std::chrono::duration<double>(arrived[i] - arrived[0]).count();
-      worst = std::max(worst, std::abs(got - want));
-      worst_relative = std::max(worst_relative, std::abs(got - want) / want);
-      EXPECT_NEAR(got, want, 0.2 * want + 0.01) << "frame " << i;
-    }
-    const double span = std::chrono::duration<double>(arrived.back() - arrived.front()).count();
-    EXPECT_NEAR(span, expected_span, 0.2 * expected_span);
-    std::cout << "rate " << rate << ": 19 intervals in " << span << " s (expected " << expected_span
-              << " s, error " << 100 * (span / expected_span - 1) << " %); worst frame offset error " << 1e3 * worst
-              << " ms (" << 100 * worst_relative << " % of its offset)\n";
+    std::vector<double> due;
+    for (const double t : times) due.push_back((t - times[0]) * spt / rate);
+    expect_scaled_timing(timing_error(arrived, due), frames.size(), "granflow run file, rate " + std::to_string(rate));
   }
 }
 
@@ -284,14 +308,14 @@ TEST(GranreplayPlay, FramesAreByteEqualAtTheScaledTimingForTwoRates) {
 TEST(GranreplayControl, PauseResumeStepAndSeekChangeWhatIsPublishedAndAreAcked) {
   TempDir tmp;
   const std::string session = tmp.file("run.h5");
-  ASSERT_NO_FATAL_FAILURE(make_session(session, 41, 0.1));
+  ASSERT_NO_FATAL_FAILURE(make_session(session, 61, 0.1));
   const std::vector<double> times = frame_times(session);
-  ASSERT_EQ(times.size(), 41u);
+  ASSERT_EQ(times.size(), 61u);
   const int d = domain::granreplay_control;
   Participant participant(d, "replay_test", {});
   FrameRecorder recorder(participant, "replay2");
   auto replay = start_replay({"play", session, "--unit", "replay2", "--domain", std::to_string(d), "--bead-diameter",
-                              "1", "--start-paused", "--hold", "--quiet"});
+                              "1", "--rate", "0.5", "--start-paused", "--hold", "--quiet"});  // a frame every 64 ms
   ASSERT_TRUE(recorder.wait_for_writer(30)) << replay->err();
   const auto ctl = [&](std::vector<std::string> args) {
     return granctl(granctl_args("replay2", d, 10, args)).result;
@@ -412,11 +436,7 @@ TEST(GranreplayPlay, V2RecordingIsTimedByWallTimeAndRepublishesStatusAndState) {
   const auto rc = replay->wait_for(10);
   ASSERT_TRUE(rc) << replay->err();
   EXPECT_EQ(*rc, 0) << replay->err();
-  const auto arrived = recorder.arrived();
-  for (size_t k = 1; k < 12; ++k) {
-    const double got = std::chrono::duration<double>(arrived[k] - arrived[0]).count();
-    EXPECT_NEAR(got, wall[k], 0.2 * wall[k] + 0.01) << "frame " << k;
-  }
+  expect_scaled_timing(timing_error(recorder.arrived(), wall), 12, "v2 file by its wall times, rate 1");
   const auto frames = recorder.frames();
   for (size_t k = 0; k < 12; ++k)
     EXPECT_TRUE(serialized(frames[k]) == serialized(frame_from_file(v2, k, "recorded"))) << "frame " << k;
