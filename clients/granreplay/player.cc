@@ -25,6 +25,11 @@ constexpr auto kMaxWait = std::chrono::milliseconds(50);
 constexpr auto kMadeUpStatusPeriod = std::chrono::seconds(1);
 /// Longest wait at exit for readers to acknowledge the last samples.
 constexpr double kFlushSeconds = 2.0;
+/// Longest wait before a frame for the readers to acknowledge the one before:
+/// the fields topic keeps the last frame only, so a frame written while the
+/// previous one is still unsent (a loaded machine delays Fast DDS's sender
+/// thread) would replace it, and a replay is meant to show every frame.
+const eprosima::fastrtps::Duration_t kFrameAckWait(0, 100'000'000);
 
 PlaylistOptions playlist_options(const PlayOptions& o, double seconds_per_tau) {
   PlaylistOptions p;
@@ -113,6 +118,7 @@ void Player::publish_frame(size_t index) {
   if (fields_writer_ && fields_readers_.readers() > 0) {
     if (next_frame_index_ != index) recording_.read_frame(index, next_frame_, unit_);
     next_frame_index_ = index;
+    fields_writer_->wait_for_acknowledgments(kFrameAckWait);
     if (!fields_writer_->write(&next_frame_)) say(fmt::format("frame {} not written", index));
   }
   if (recording_.status().empty()) {
