@@ -37,6 +37,9 @@ granflow::Status replay_status(const RecordedStatus& r, const ReplayInfo& info) 
   s.health_message(message);
   s.field_frames(r.field_frames);
   s.field_frames_skipped(r.field_frames_skipped);
+  s.recording("off");  // a replay records nothing
+  s.recorded_frames(0);
+  s.recorded_frames_dropped(0);
   return s;
 }
 

@@ -19,6 +19,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <mutex>
 #include <thread>
 
@@ -518,4 +519,66 @@ TEST(GranreplayInfo, SummarisesASessionAndRejectsTruncatedAndNonHdf5Files) {
   r = run_process({GRANREPLAY_BIN, "--help"});
   EXPECT_EQ(r.exit_code, 0);
   EXPECT_TRUE(contains(r.out, "play")) << r.out;
+}
+
+// Issue 6, test 1 on a granflowd recording: the frames granflowd published
+// live and recorded (--record), replayed, arrive byte-equal to the live ones
+// (same CDR payload), at the recorded wall times divided by the rate (two
+// rates, within 20 %). The daemon runs at a pace where the model steps every
+// ~100 ms and publishes and records at 20 Hz, so every step is both published
+// and recorded once and the two streams hold the same steps.
+TEST(GranreplayRecorded, ReplayOfAGranflowdRecordingRepublishesTheLiveFramesByteForByte) {
+  TempDir tmp;
+  const std::string recording = tmp.file("live.h5");
+  const int d = domain::granreplay_recorded;
+  Participant participant(d, "replay_test", {});
+  std::map<uint64_t, std::vector<unsigned char>> live;  // by step
+  {
+    FrameRecorder recorder(participant, "live");
+    auto daemon = granflow::test::start_daemon(
+        d, "live", "config/tests/column_small.toml",
+        {"--set", "orifice.open=true", "--pace", "0.002", "--duration", "0.4", "--fields-hz", "20", "--record",
+         recording});
+    const auto rc = daemon->wait_for(90);
+    ASSERT_TRUE(rc) << daemon->err();
+    ASSERT_EQ(*rc, 0) << daemon->err();
+    for (const auto& f : recorder.frames()) live[f.step()] = serialized(f);
+    ASSERT_GE(live.size(), 15u) << "live frames seen\n" << daemon->err();
+  }
+  const std::vector<double> times = frame_times(recording);
+  H5::H5File file(recording, H5F_ACC_RDONLY | H5F_ACC_SWMR_READ);
+  std::vector<double> wall(times.size());
+  file.openDataSet("/frames/wall_time").read(wall.data(), H5::PredType::NATIVE_DOUBLE);
+  ASSERT_GE(times.size(), 20u) << "frames recorded";
+
+  for (const double rate : {1.0, 2.0}) {
+    SCOPED_TRACE("rate " + std::to_string(rate));
+    FrameRecorder recorder(participant, "live");
+    auto replay = start_replay({"play", recording, "--domain", std::to_string(d), "--rate", std::to_string(rate),
+                                "--wait-for-reader", "--start-paused", "--quiet"});
+    ASSERT_NO_FATAL_FAILURE(resume_when_matched(recorder, *replay, "live", d));
+    const double expected_span = (wall.back() - wall.front()) / rate;
+    ASSERT_TRUE(recorder.wait_for(times.size(), 30 + 2 * expected_span)) << recorder.count() << "\n" << replay->err();
+    const auto rc = replay->wait_for(10);
+    ASSERT_TRUE(rc) << replay->err();
+    EXPECT_EQ(*rc, 0) << replay->err();
+    const auto frames = recorder.frames();
+    const auto arrived = recorder.arrived();
+    ASSERT_EQ(frames.size(), times.size());
+    size_t compared = 0;
+    for (size_t k = 0; k < frames.size(); ++k) {
+      EXPECT_EQ(frames[k].sim_time(), times[k]) << "frame " << k;
+      const auto at = live.find(frames[k].step());
+      if (at == live.end()) continue;  // published before the test's reader matched
+      EXPECT_TRUE(serialized(frames[k]) == at->second) << "frame " << k << " (step " << frames[k].step()
+                                                       << ") differs from the live one";
+      ++compared;
+    }
+    EXPECT_GE(compared, 15u) << "replayed frames compared byte for byte with live ones";
+    std::vector<double> due;
+    for (const double w : wall) due.push_back((w - wall[0]) / rate);
+    std::cout << "recorded by granflowd: " << frames.size() << " frames, " << compared
+              << " byte-compared with the live ones\n";
+    expect_scaled_timing(timing_error(arrived, due), frames.size(), "granflowd recording, rate " + std::to_string(rate));
+  }
 }
