@@ -1,4 +1,6 @@
 # Clients of a running granflowd (DESIGN.md §1): granctl, the operator's tool;
-# granreplay, which replays recorded sessions onto the same topics.
+# granreplay, which replays recorded sessions onto the same topics; granview,
+# the browser dashboard.
 add_subdirectory(granctl)
 add_subdirectory(granreplay)
+add_subdirectory(granview)

@@ -100,12 +100,14 @@ void load_profiles(const std::string& explicit_file) {
   if (!explicit_file.empty()) load_profile_file(explicit_file, "DDS profiles file");
 }
 
-Participant::Participant(int domain, const std::string& name, const TransportConfig& config) : domain_(domain) {
+Participant::Participant(int domain, const std::string& name, const TransportConfig& config,
+                         fdds::DomainParticipantListener* discovery)
+    : domain_(domain) {
   validate_domain_id(domain);
   validate(config);
   load_profiles(config.profiles_file);
   participant_ = fdds::DomainParticipantFactory::get_instance()->create_participant(
-      static_cast<fdds::DomainId_t>(domain), participant_qos(name, config));
+      static_cast<fdds::DomainId_t>(domain), participant_qos(name, config), discovery, fdds::StatusMask::none());
   if (!participant_) throw std::runtime_error(fmt::format("DDS: cannot create a participant on domain {}", domain));
   try {
     register_types(*participant_);

@@ -7,6 +7,7 @@
 #pragma once
 
 #include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/publisher/DataWriterListener.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
@@ -31,8 +32,11 @@ class Participant {
  public:
   /// Joins `domain` (0..232) as `name` (shown to DDS tools). Throws
   /// ConfigError for a bad domain, config or profile; std::runtime_error if
-  /// Fast DDS refuses an entity.
-  Participant(int domain, const std::string& name, const TransportConfig& config);
+  /// Fast DDS refuses an entity. `discovery`, if given, is installed at
+  /// creation (so it sees every remote endpoint) with no status mask: it
+  /// gets discovery callbacks only (e.g. granview --all finding units).
+  Participant(int domain, const std::string& name, const TransportConfig& config,
+              eprosima::fastdds::dds::DomainParticipantListener* discovery = nullptr);
   ~Participant();
   Participant(const Participant&) = delete;
   Participant& operator=(const Participant&) = delete;

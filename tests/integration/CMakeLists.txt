@@ -119,3 +119,31 @@ set_target_properties(granreplay_tests PROPERTIES
   CROSSCOMPILING_EMULATOR ${CMAKE_SOURCE_DIR}/deploy/netns-launch)
 gtest_discover_tests(granreplay_tests DISCOVERY_MODE PRE_TEST
   PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE LABELS "integration;dds")
+
+# granview's HTTP side: granview as a child process, an HTTP client and a fake
+# daemon in the test (hostile requests, --read-only, decimation, a stalled
+# stream, command acks). In a private network namespace.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CPP_HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
+add_executable(granview_server_tests granview_server_test.cc)
+target_compile_definitions(granview_server_tests PRIVATE GRANVIEW_BIN="$<TARGET_FILE:granview>")
+target_link_libraries(granview_server_tests PRIVATE granflow_dds granflow_test_support PkgConfig::CPP_HTTPLIB
+  GTest::gtest_main)
+add_dependencies(granview_server_tests granview)
+set_target_properties(granview_server_tests PROPERTIES
+  CROSSCOMPILING_EMULATOR ${CMAKE_SOURCE_DIR}/deploy/netns-launch)
+gtest_discover_tests(granview_server_tests DISCOVERY_MODE PRE_TEST PROPERTIES TIMEOUT 120 LABELS "integration;dds")
+
+# granview in a real browser: headless Debian chromium driven over WebDriver
+# (python3-selenium, chromedriver) against granview and a live granflowd, all
+# inside one private network namespace (the script starts them). Saves
+# build/test-artifacts/granview.png. Domain 194 (tests/support/dds_domains.hh).
+set(GRANVIEW_BROWSER_PYTHON /usr/bin/python3 CACHE FILEPATH
+  "Python that has selenium (Debian's python3-selenium) for the granview browser test")
+add_test(NAME granview_browser
+  COMMAND ${CMAKE_SOURCE_DIR}/deploy/netns-launch ${GRANVIEW_BROWSER_PYTHON}
+          ${CMAKE_CURRENT_SOURCE_DIR}/granview_browser_test.py
+          --granview $<TARGET_FILE:granview> --granflowd $<TARGET_FILE:granflowd> --granctl $<TARGET_FILE:granctl>
+          --scene ${CMAKE_SOURCE_DIR}/config/tests/silo_small.toml --domain 194
+          --artifacts ${CMAKE_BINARY_DIR}/test-artifacts)
+set_tests_properties(granview_browser PROPERTIES TIMEOUT 180 RUN_SERIAL TRUE LABELS "integration;dds;browser")

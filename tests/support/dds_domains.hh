@@ -59,4 +59,11 @@ inline constexpr int granreplay_granctl = 182;
 inline constexpr int granreplay_v2 = 183;
 inline constexpr int granreplay_recorded = 184;
 
+// granview (tests/integration/granview_server_test.cc, granview_browser_test.py).
+inline constexpr int granview_hostile = 190;
+inline constexpr int granview_read_only = 191;
+inline constexpr int granview_fake_frames = 192;
+inline constexpr int granview_fake_commands = 193;
+inline constexpr int granview_browser = 194;  // the browser test (a Python script: keep in step with tests/integration/CMakeLists.txt)
+
 }  // namespace granflow::test::dds_domain

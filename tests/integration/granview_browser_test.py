@@ -1,0 +1,271 @@
+#!/usr/bin/env python3
+"""granview in a real browser (issue 7): headless Debian chromium, driven
+over WebDriver by python3-selenium through chromedriver, against granview and
+a live granflowd. Run it inside a private network namespace
+(deploy/netns-launch; ctest does): every process here talks over loopback
+only, and chromium is started with its background networking off, so
+NETNS_STRICT=1 sees no packet leave.
+
+Checks: the page draws heat maps that change between frames (canvas pixels
+read with JS); clicking "Close orifice" closes it on DDS (granctl state) and
+the page shows the acknowledgement; a command the daemon rejects shows its
+reason; the page measures the frames it draws per second; a --read-only
+granview has no controls and answers a forged command with 403. Saves a
+screenshot to ARTIFACTS/granview.png.
+
+  deploy/netns-launch python3 tests/integration/granview_browser_test.py \
+    --granview build/bin/granview --granflowd build/bin/granflowd --granctl build/bin/granctl \
+    --scene config/tests/silo_small.toml --domain 194 --artifacts build/test-artifacts
+Extra: --daemon-arg=... (repeatable) adds granflowd options; --measure S
+samples the page's frame rate and granview's CPU for S seconds and prints them.
+"""
+import argparse
+import json
+import os
+import re
+import shutil
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+import urllib.error
+import urllib.request
+
+from selenium import webdriver
+from selenium.webdriver.chrome.service import Service
+from selenium.webdriver.common.by import By
+
+CHROMIUM_FLAGS = [
+    "--headless=new", "--no-sandbox", "--disable-gpu", "--disable-dev-shm-usage",
+    "--disable-background-networking", "--disable-component-update", "--no-first-run",
+    "--no-default-browser-check", "--disable-sync", "--disable-default-apps", "--disable-extensions",
+    "--disable-domain-reliability", "--disable-client-side-phishing-detection", "--no-pings",
+    "--disable-breakpad", "--metrics-recording-only", "--no-proxy-server",
+    "--disable-features=MediaRouter,OptimizationHints,Translate,AutofillServerCommunication,"
+    "CertificateTransparencyComponentUpdater,InterestFeedContentSuggestions",
+    # No name is resolved but loopback's: nothing can even ask a DNS server.
+    "--host-resolver-rules=MAP * ~NOTFOUND, EXCLUDE localhost, EXCLUDE 127.0.0.1",
+    "--window-size=1500,1200",
+]
+
+
+def fail(message):
+    print(f"FAIL: {message}", file=sys.stderr)
+    sys.exit(1)
+
+
+def check(condition, message):
+    if not condition:
+        fail(message)
+    print(f"ok: {message}")
+
+
+class Processes:
+    """Background processes, stopped (SIGTERM, then SIGKILL) in reverse order."""
+
+    def __init__(self, tmp):
+        self.tmp = tmp
+        self.started = []
+
+    def start(self, name, argv):
+        out = open(os.path.join(self.tmp, f"{name}.out"), "w+")
+        err = open(os.path.join(self.tmp, f"{name}.err"), "w+")
+        p = subprocess.Popen(argv, stdout=out, stderr=err, stdin=subprocess.DEVNULL)
+        self.started.append((name, p, out, err))
+        return p
+
+    def text(self, name, stream="out"):
+        with open(os.path.join(self.tmp, f"{name}.{stream}")) as f:
+            return f.read()
+
+    def stop_all(self):
+        for name, p, out, err in reversed(self.started):
+            if p.poll() is None:
+                p.send_signal(signal.SIGTERM)
+                try:
+                    p.wait(10)
+                except subprocess.TimeoutExpired:
+                    p.kill()
+                    p.wait()
+
+
+def wait_for(what, predicate, timeout, interval=0.1):
+    end = time.monotonic() + timeout
+    while time.monotonic() < end:
+        value = predicate()
+        if value:
+            return value
+        time.sleep(interval)
+    fail(f"timed out after {timeout} s waiting for {what}")
+
+
+def start_granview(procs, name, args, extra):
+    procs.start(name, [args.granview, "--domain", str(args.domain), "--units", "silo",
+                       "--listen", "127.0.0.1:0"] + extra)
+    m = wait_for(f"{name} to serve", lambda: re.search(r"serving http://127\.0\.0\.1:(\d+)/", procs.text(name)), 20)
+    return int(m.group(1))
+
+
+def granctl_state(args):
+    r = subprocess.run([args.granctl, "--unit", "silo", "--domain", str(args.domain), "--timeout", "20",
+                        "--json", "state"], capture_output=True, text=True, timeout=60)
+    if r.returncode != 0:
+        fail(f"granctl state: exit {r.returncode}: {r.stderr}")
+    return json.loads(r.stdout)
+
+
+def canvas_digest(driver, canvas_id):
+    """A hash of the canvas's pixels (FNV-1a over RGBA), read in the page."""
+    return driver.execute_script("""
+        const c = document.getElementById(arguments[0]);
+        if (!c) return null;
+        const d = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;
+        let h = 2166136261;
+        for (let i = 0; i < d.length; i += 1) { h ^= d[i]; h = Math.imul(h, 16777619) >>> 0; }
+        return h;""", canvas_id)
+
+
+def cpu_seconds(pid):
+    with open(f"/proc/{pid}/stat") as f:
+        fields = f.read().rsplit(")", 1)[1].split()
+    return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+
+
+def post_command(port, body, content_type="application/json"):
+    req = urllib.request.Request(f"http://127.0.0.1:{port}/api/units/silo/command", data=body.encode(),
+                                 headers={"Content-Type": content_type}, method="POST")
+    try:
+        with urllib.request.urlopen(req, timeout=20) as r:
+            return r.status, r.read().decode()
+    except urllib.error.HTTPError as e:
+        return e.code, e.read().decode()
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    for key in ("granview", "granflowd", "granctl", "scene", "artifacts"):
+        ap.add_argument(f"--{key}", required=True)
+    ap.add_argument("--domain", type=int, required=True)
+    ap.add_argument("--daemon-arg", action="append", default=[])
+    ap.add_argument("--measure", type=float, default=0, help="seconds of frame-rate and CPU measurement")
+    ap.add_argument("--max-fps", type=float, default=5)
+    args = ap.parse_args()
+    os.makedirs(args.artifacts, exist_ok=True)
+    for tool in ("chromium", "chromedriver"):
+        if not shutil.which(tool):
+            fail(f"{tool} is not installed (deploy/install-deps.sh installs chromium and chromium-driver)")
+
+    tmp = tempfile.mkdtemp(prefix="granview_browser_")
+    procs = Processes(tmp)
+    driver = None
+    try:
+        daemon_args = args.daemon_arg or ["--set", "discrete.enabled=true", "--set", "container.depth=3.5",
+                                          "--set", "discrete.recycle=true"]
+        env_cache = os.environ.setdefault("GRANFLOW_CACHE", os.path.join(tmp, "cache"))
+        daemon = procs.start("granflowd", [args.granflowd, "--scene", args.scene, "--unit", "silo", "--domain",
+                                           str(args.domain), "--pace", "max", "--status-hz", "4"] + daemon_args)
+        port = start_granview(procs, "granview", args, ["--max-fps", str(args.max_fps)])
+        print(f"granview on port {port}, granflowd pid {daemon.pid}, cache {env_cache}")
+
+        options = webdriver.ChromeOptions()
+        options.binary_location = shutil.which("chromium")
+        for flag in CHROMIUM_FLAGS + [f"--user-data-dir={os.path.join(tmp, 'chromium-profile')}"]:
+            options.add_argument(flag)
+        service = Service(executable_path=shutil.which("chromedriver"),
+                          service_args=["--allowed-ips=127.0.0.1", "--log-level=WARNING"],
+                          log_path=os.path.join(tmp, "chromedriver.log"))
+        driver = webdriver.Chrome(service=service, options=options)
+        driver.set_script_timeout(30)
+        driver.get(f"http://127.0.0.1:{port}/")
+
+        # Heat maps drawn, and changing from frame to frame.
+        wait_for("the first frame drawn (the daemon relaxes its scene first)",
+                 lambda: driver.execute_script("return window.granview.framesDrawn") >= 1, 90)
+        first = {f: canvas_digest(driver, f"silo-{f}") for f in ("phi", "speed", "pressure")}
+        drawn = driver.execute_script("return window.granview.framesDrawn")
+        wait_for("three more frames", lambda: driver.execute_script("return window.granview.framesDrawn") >= drawn + 3, 30)
+        later = {f: canvas_digest(driver, f"silo-{f}") for f in ("phi", "speed", "pressure")}
+        changed = [f for f in first if first[f] != later[f]]
+        print(f"canvas digests {first} -> {later}")
+        check(all(v is not None for v in first.values()), "the page has phi, speed and pressure canvases")
+        check(changed, f"the heat maps change between frames (changed: {changed})")
+        check(driver.find_element(By.ID, "silo-state-orifice").text.startswith("open"),
+              "the page shows BoundaryState: orifice open")
+        health = driver.find_element(By.ID, "silo-health").text
+        check(health in ("ok", "lagging", "idle"), f"the page shows the Status health ({health!r})")
+
+        # Close the orifice from the page: the ack on the page, the state on DDS.
+        driver.find_element(By.ID, "silo-orifice-close").click()
+        ack = wait_for("the acknowledgement", lambda: (lambda t: t if t.startswith(("accepted", "rejected", "no answer",
+                                                                                     "refused")) else None)(
+            driver.find_element(By.ID, "silo-ack").text), 30)
+        print(f"page ack: {ack}")
+        check(ack.startswith("accepted: orifice close"), "the page shows the accepted close")
+        state = granctl_state(args)
+        check(state["orifice_open"] is False, "granctl state: the orifice is closed on DDS")
+        check(state["last_accepted_source"].startswith("granview@"), "the command came from granview")
+        wait_for("the page's state to say closed",
+                 lambda: driver.find_element(By.ID, "silo-state-orifice").text.startswith("closed"), 10)
+        print("ok: the page's BoundaryState says closed")
+
+        # A command the daemon rejects: the page shows the reason.
+        width = driver.find_element(By.ID, "silo-width")
+        width.clear()
+        width.send_keys("1000")
+        driver.find_element(By.ID, "silo-orifice-open").click()
+        ack = wait_for("the rejection", lambda: (lambda t: t if t.startswith("rejected") else None)(
+            driver.find_element(By.ID, "silo-ack").text), 30)
+        print(f"page ack: {ack}")
+        check("does not fit" in ack, "the page shows the daemon's rejection reason")
+
+        # Open again (so the silo flows for the screenshot and the frame rate).
+        width.clear()
+        width.send_keys("0")
+        driver.find_element(By.ID, "silo-orifice-open").click()
+        wait_for("the reopening", lambda: driver.find_element(By.ID, "silo-ack").text.startswith("accepted: orifice open"), 30)
+        time.sleep(3)
+        fps = driver.execute_script("return window.granview.fps")
+        print(f"page frame rate: {fps:.2f} frames drawn per second (--max-fps {args.max_fps})")
+        check(fps > 0.5, "the page keeps drawing frames")
+        shot = os.path.join(args.artifacts, "granview.png")
+        driver.save_screenshot(shot)
+        check(os.path.getsize(shot) > 10000, f"screenshot saved: {shot}")
+
+        if args.measure > 0:
+            gv = procs.started[1][1]
+            c0, t0, d0 = cpu_seconds(gv.pid), time.monotonic(), driver.execute_script("return window.granview.framesDrawn")
+            time.sleep(args.measure)
+            c1, t1, d1 = cpu_seconds(gv.pid), time.monotonic(), driver.execute_script("return window.granview.framesDrawn")
+            print(f"MEASURE over {t1 - t0:.1f} s: page drew {d1 - d0} frames = {(d1 - d0) / (t1 - t0):.2f} frames/s; "
+                  f"page fps (last 5 s) {driver.execute_script('return window.granview.fps'):.2f}; "
+                  f"granview CPU {c1 - c0:.2f} s = {(c1 - c0) / (t1 - t0):.3f} cores")
+
+        # --read-only: no controls on the page, a forged command refused.
+        ro_port = start_granview(procs, "granview_ro", args, ["--read-only"])
+        driver.get(f"http://127.0.0.1:{ro_port}/")
+        wait_for("the read-only page's first frame",
+                 lambda: driver.execute_script("return window.granview.framesDrawn") >= 1, 30)
+        check(driver.find_elements(By.ID, "silo-controls") == [] and driver.find_elements(By.TAG_NAME, "button") == [],
+              "the read-only page has no controls")
+        status, body = post_command(ro_port, '{"kind": "orifice_close"}')
+        check(status == 403, f"a forged command to the read-only granview gets 403 ({body.strip()})")
+        forged = driver.execute_async_script("""
+            const done = arguments[arguments.length - 1];
+            fetch('/api/units/silo/command', {method: 'POST', headers: {'Content-Type': 'application/json'},
+                  body: JSON.stringify({kind: 'pause'})}).then(r => done(r.status), e => done(String(e)));""")
+        check(forged == 403, f"a command forged from the page's own script gets 403 ({forged})")
+        check(granctl_state(args)["paused"] is False, "the daemon was not paused")
+        print("PASS")
+    finally:
+        if driver is not None:
+            driver.quit()
+        procs.stop_all()
+        for name, p, _, _ in procs.started:
+            if p.returncode not in (0, None, -signal.SIGTERM):
+                print(f"{name} exited {p.returncode}; stderr:\n{procs.text(name, 'err')[-3000:]}", file=sys.stderr)
+        shutil.rmtree(tmp, ignore_errors=True)
+
+
+if __name__ == "__main__":
+    main()
