@@ -315,3 +315,28 @@ TEST(GranviewServer, CommandsComeBackWithTheDaemonsAck) {
   EXPECT_NE(rejected->body.find("push speed outside [-1, 1]"), std::string::npos) << rejected->body;
   stop(g);
 }
+
+TEST(GranviewServer, AllFindsTheUnitsOnTheDomain) {
+  const int d = domain::granview_all;
+  Participant daemons(d, "fake_daemons", {});
+  granflow::Status status;
+  status.health("ok");
+  for (const char* unit : {"east", "west"}) {
+    status.unit(unit);
+    daemons.create_writer(unit, TopicKind::status)->write(&status);
+  }
+  daemons.create_writer("notaunit", TopicKind::fields);  // fields only: not a daemon
+  auto g = start_granview(d, {"--all"});
+  ASSERT_GT(g.port, 0);
+  auto c = client(g);
+  std::string units;
+  for (int i = 0; i < 200; ++i) {  // up to 10 s
+    const auto r = c.Get("/api/config");
+    units = r ? r->body : "";
+    if (units.find("\"east\"") != std::string::npos && units.find("\"west\"") != std::string::npos) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  EXPECT_NE(units.find("\"units\": [\"east\",\"west\"]"), std::string::npos) << units;
+  EXPECT_EQ(status_of(c.Get("/api/units/east/status")), 200) << "the discovered unit's Status is served";
+  stop(g);
+}

@@ -64,6 +64,7 @@ inline constexpr int granview_hostile = 190;
 inline constexpr int granview_read_only = 191;
 inline constexpr int granview_fake_frames = 192;
 inline constexpr int granview_fake_commands = 193;
+inline constexpr int granview_all = 195;
 inline constexpr int granview_browser = 194;  // the browser test (a Python script: keep in step with tests/integration/CMakeLists.txt)
 
 }  // namespace granflow::test::dds_domain
