@@ -337,6 +337,11 @@ TEST(GranviewServer, AllFindsTheUnitsOnTheDomain) {
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
   }
   EXPECT_NE(units.find("\"units\": [\"east\",\"west\"]"), std::string::npos) << units;
-  EXPECT_EQ(status_of(c.Get("/api/units/east/status")), 200) << "the discovered unit's Status is served";
+  int served = 0;  // its reader matches, then gets the transient-local Status
+  for (int i = 0; i < 200 && served != 200; ++i) {
+    served = status_of(c.Get("/api/units/east/status"));
+    if (served != 200) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  EXPECT_EQ(served, 200) << "the discovered unit's Status is served";
   stop(g);
 }
