@@ -4,7 +4,6 @@ add_library(granreplay_lib STATIC
   recording.cc
   playlist.cc
   replay_samples.cc
-  replay_inbox.cc
   replay_options.cc
   terminal_keys.cc
   player.cc

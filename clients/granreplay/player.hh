@@ -15,28 +15,16 @@
 #include <string>
 
 #include "dds/command_validation.hh"
+#include "dds/match_counter.hh"
 #include "dds/participant.hh"
+#include "dds/reply_inbox.hh"
 #include "granflow.h"
 #include "granreplay/playlist.hh"
 #include "granreplay/recording.hh"
-#include "granreplay/replay_inbox.hh"
 #include "granreplay/replay_options.hh"
 #include "granreplay/terminal_keys.hh"
 
 namespace granflow::granreplay {
-
-/// Counts the matched readers of a writer.
-class ReaderCount : public eprosima::fastdds::dds::DataWriterListener {
- public:
-  void on_publication_matched(eprosima::fastdds::dds::DataWriter*,
-                              const eprosima::fastdds::dds::PublicationMatchedStatus& status) override {
-    readers_ = status.current_count;
-  }
-  int readers() const { return readers_; }
-
- private:
-  std::atomic<int> readers_{0};
-};
 
 class Player {
  public:
@@ -81,8 +69,8 @@ class Player {
   double seconds_per_tau_ = 0;
   Playlist playlist_;
 
-  ReplayInbox inbox_;        ///< before participant_: outlives the reader it listens to
-  ReaderCount fields_readers_;
+  dds::ReplyInbox<granflow::ReplayCommand> inbox_;        ///< before participant_: outlives the reader it listens to
+  dds::MatchCounter fields_readers_;
   std::unique_ptr<dds::Participant> participant_;
   eprosima::fastdds::dds::DataWriter* fields_writer_ = nullptr;
   eprosima::fastdds::dds::DataWriter* status_writer_ = nullptr;

@@ -3,7 +3,6 @@
 add_library(granflow_daemon STATIC
   daemon_options.cc
   pacer.cc
-  command_inbox.cc
   session_recorder.cc
   daemon.cc)
 target_include_directories(granflow_daemon PUBLIC ${CMAKE_SOURCE_DIR}/service)

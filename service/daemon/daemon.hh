@@ -16,7 +16,8 @@
 
 #include "cli/checkpoints.hh"
 #include "cli/run_model.hh"
-#include "daemon/command_inbox.hh"
+#include "dds/match_counter.hh"
+#include "dds/reply_inbox.hh"
 #include "daemon/daemon_options.hh"
 #include "daemon/pacer.hh"
 #include "daemon/sample_handoff.hh"
@@ -99,8 +100,8 @@ class Daemon {
   long last_frame_step_ = -1;                 ///< continuum step of the last FieldFrame offered
 
   // DDS: listeners outlive the entities (declared first, destroyed last)
-  CommandInbox inbox_;
-  MatchCounter fields_readers_, particles_readers_;
+  dds::ReplyInbox<granflow::BoundaryCommand> inbox_;  ///< commands in, released once their sender can hear the ack
+  dds::MatchCounter fields_readers_, particles_readers_;
   std::unique_ptr<dds::Participant> participant_;
   eprosima::fastdds::dds::DataReader* command_reader_ = nullptr;
   eprosima::fastdds::dds::DataWriter* ack_writer_ = nullptr;
