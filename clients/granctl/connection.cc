@@ -2,8 +2,6 @@
 
 #include <unistd.h>
 
-#include <fastdds/dds/log/Log.hpp>
-#include <fastdds/dds/log/StdoutErrConsumer.hpp>
 #include <fmt/format.h>
 
 #include "dds/transport_config.hh"
@@ -14,15 +12,6 @@ std::string command_source() {
   char host[256] = {};
   if (gethostname(host, sizeof host - 1) != 0 || host[0] == '\0') std::snprintf(host, sizeof host, "unknown");
   return fmt::format("granctl@{}:{}", host, static_cast<long>(getpid()));
-}
-
-void route_dds_log_to_stderr() {
-  using eprosima::fastdds::dds::Log;
-  Log::ClearConsumers();
-  auto consumer = std::make_unique<eprosima::fastdds::dds::StdoutErrConsumer>();
-  consumer->stderr_threshold(Log::Kind::Error);
-  Log::RegisterConsumer(std::move(consumer));
-  Log::SetVerbosity(Log::Kind::Error);
 }
 
 std::unique_ptr<dds::Participant> open_participant(const GranctlOptions& options) {

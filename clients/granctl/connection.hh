@@ -33,9 +33,6 @@ class Deadline {
 /// the processes running at once; seq numbers make it unique over time).
 std::string command_source();
 
-/// Routes Fast DDS's own log to stderr (errors only: in a private network namespace it warns about missing MAC addresses every time), so that
-/// stdout carries only granctl's results (--json stays parseable).
-void route_dds_log_to_stderr();
 
 /// Opens the participant for `options`: UDP on 127.0.0.1 without shared
 /// memory by default, the --dds-config network when given. Throws

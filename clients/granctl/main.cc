@@ -101,7 +101,7 @@ int report_outcome(const GranctlOptions& o, const Outcome& outcome) {
 }
 
 int run(const GranctlOptions& o) {
-  route_dds_log_to_stderr();
+  granflow::dds::route_dds_log_to_stderr();
   const auto participant = open_participant(o);
   if (is_command(o.action))
     return report_outcome(o, send_command(*participant, command_for(o), Deadline(o.timeout)));

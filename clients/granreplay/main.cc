@@ -16,10 +16,9 @@
 #include <exception>
 
 #include <CLI/CLI.hpp>
-#include <fastdds/dds/log/Log.hpp>
-#include <fastdds/dds/log/StdoutErrConsumer.hpp>
 
 #include "daemon/daemon_options.hh"
+#include "dds/participant.hh"
 #include "dds/transport_config.hh"
 #include "granreplay/player.hh"
 #include "granreplay/recording.hh"
@@ -37,23 +36,13 @@ void on_signal(int sig) {
   std::signal(sig, SIG_DFL);
 }
 
-/// Fast DDS's own log: errors only, on stderr (in a private network namespace it warns about MAC addresses).
-void quiet_dds_log() {
-  using eprosima::fastdds::dds::Log;
-  Log::ClearConsumers();
-  auto consumer = std::make_unique<eprosima::fastdds::dds::StdoutErrConsumer>();
-  consumer->stderr_threshold(Log::Kind::Error);
-  Log::RegisterConsumer(std::move(consumer));
-  Log::SetVerbosity(Log::Kind::Error);
-}
-
 int play(granflow::granreplay::PlayOptions& o) {
   granflow::granreplay::finish_play_options(o);
   granflow::dds::TransportConfig transport;
   if (!o.dds_config.empty()) transport = granflow::dds::read_transport_config(o.dds_config);
   granflow::dds::validate(transport);
   const granflow::granreplay::Recording recording(o.session);
-  quiet_dds_log();
+  granflow::dds::route_dds_log_to_stderr();
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   granflow::granreplay::Player player(recording, o, transport);

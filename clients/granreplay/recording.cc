@@ -16,15 +16,6 @@ namespace granflow::granreplay {
 
 namespace {
 
-/// Runs `f`; an H5::Exception becomes DataError "<path>: <what>: <HDF5 cause>".
-template <class F>
-auto read_guard(const std::string& path, const std::string& what, F&& f) -> decltype(f()) {
-  try {
-    return hdf5_guard(path, what, std::forward<F>(f));
-  } catch (const OutputError& e) {
-    throw DataError(e.what());
-  }
-}
 
 bool has_attr(const H5::H5Object& obj, const char* name) { return H5Aexists(obj.getId(), name) > 0; }
 
@@ -251,7 +242,7 @@ Recording::Recording(const std::string& path) : impl_(std::make_unique<Impl>()),
   impl_->file = open_file(path);
   H5::H5File& file = impl_->file;
 
-  read_guard(path, "reading the root attributes", [&] {
+  hdf5_read_guard(path, "reading the root attributes", [&] {
     if (!has_attr(file, "format") || string_attr(file, "format") != "granflow-session")
       throw DataError(fmt::format("{}: not a granflow session file (root attribute format is {})", path,
                                   has_attr(file, "format") ? "'" + string_attr(file, "format") + "'" : "missing"));
@@ -269,7 +260,7 @@ Recording::Recording(const std::string& path) : impl_(std::make_unique<Impl>()),
     return 0;
   });
 
-  read_guard(path, "reading /scene and /grid", [&] {
+  hdf5_read_guard(path, "reading /scene and /grid", [&] {
     if (file.nameExists("/scene")) {
       H5::Group scene = file.openGroup("/scene");
       if (has_attr(scene, "toml")) scene_toml_ = string_attr(scene, "toml");
@@ -288,7 +279,7 @@ Recording::Recording(const std::string& path) : impl_(std::make_unique<Impl>()),
     return 0;
   });
 
-  read_guard(path, "reading /frames", [&] {
+  hdf5_read_guard(path, "reading /frames", [&] {
     for (const char* name : {"/frames/time", "/frames/step", "/frames/phi", "/frames/velocity", "/frames/stress",
                              "/frames/surface"})
       if (!file.nameExists(name)) throw DataError(fmt::format("{}: no {} dataset", path, name));
@@ -329,7 +320,7 @@ Recording::Recording(const std::string& path) : impl_(std::make_unique<Impl>()),
     return 0;
   });
 
-  read_guard(path, "reading /status, /state and /commands", [&] {
+  hdf5_read_guard(path, "reading /status, /state and /commands", [&] {
     status_ = read_table(file, "/status", status_members());
     state_ = read_table(file, "/state", state_members());
     has_command_table_ = file.nameExists("/commands");
@@ -364,7 +355,7 @@ void Recording::read_frame(size_t index, granflow::FieldFrame& out, const std::s
     H5::DataSpace mem(1, &n);
     ds.read(to.data(), H5::PredType::NATIVE_FLOAT, mem, file);
   };
-  read_guard(path_, fmt::format("reading frame {}", index), [&] {
+  hdf5_read_guard(path_, fmt::format("reading frame {}", index), [&] {
     read(impl_->phi, out.phi(), 0);
     read(impl_->velocity, out.velocity(), 3);
     read(impl_->stress, out.stress(), 6);

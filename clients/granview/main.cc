@@ -42,7 +42,7 @@ int run(const GranviewOptions& options) {
   pthread_sigmask(SIG_BLOCK, &signals, nullptr);
   signal(SIGPIPE, SIG_IGN);  // a browser that went away is a failed write, not a dead server
 
-  granflow::granctl::route_dds_log_to_stderr();
+  granflow::dds::route_dds_log_to_stderr();
   EventBoard board;
   Bridge bridge(options, board);
   DashboardServer server(options, bridge, board);

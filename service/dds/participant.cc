@@ -1,6 +1,8 @@
 #include "dds/participant.hh"
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/log/Log.hpp>
+#include <fastdds/dds/log/StdoutErrConsumer.hpp>
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
@@ -17,6 +19,15 @@
 #include "model/errors.hh"
 
 namespace granflow::dds {
+
+void route_dds_log_to_stderr() {
+  using eprosima::fastdds::dds::Log;
+  Log::ClearConsumers();
+  auto consumer = std::make_unique<eprosima::fastdds::dds::StdoutErrConsumer>();
+  consumer->stderr_threshold(Log::Kind::Error);
+  Log::RegisterConsumer(std::move(consumer));
+  Log::SetVerbosity(Log::Kind::Error);
+}
 
 namespace fdds = eprosima::fastdds::dds;
 using eprosima::fastrtps::rtps::IPLocator;

@@ -28,6 +28,11 @@ namespace granflow::dds {
 /// each: a file that fails to load is a ConfigError, never a silent fallback.
 void load_profiles(const std::string& explicit_file);
 
+/// Routes Fast DDS's own log to stderr, errors only (in a private network
+/// namespace it warns about missing MAC addresses every time), so a client's
+/// stdout carries only its results (--json stays parseable).
+void route_dds_log_to_stderr();
+
 class Participant {
  public:
   /// Joins `domain` (0..232) as `name` (shown to DDS tools). Throws

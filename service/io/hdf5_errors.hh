@@ -35,4 +35,14 @@ auto hdf5_guard(const std::string& path, std::string_view what, F&& f) -> declty
   }
 }
 
+/// As hdf5_guard, for reading an input file: the error is DataError (exit 65).
+template <class F>
+auto hdf5_read_guard(const std::string& path, std::string_view what, F&& f) -> decltype(f()) {
+  try {
+    return hdf5_guard(path, what, std::forward<F>(f));
+  } catch (const OutputError& e) {
+    throw DataError(e.what());
+  }
+}
+
 }  // namespace granflow

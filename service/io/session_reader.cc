@@ -12,15 +12,6 @@ namespace granflow {
 
 namespace {
 
-/// Runs `f`; an H5::Exception becomes DataError "<path>: <what>: <cause>".
-template <class F>
-auto read_guard(const std::string& path, const std::string& what, F&& f) -> decltype(f()) {
-  try {
-    return hdf5_guard(path, what, std::forward<F>(f));
-  } catch (const OutputError& e) {
-    throw DataError(e.what());
-  }
-}
 
 std::vector<double> read_series(const H5::DataSet& ds, size_t n) {
   std::vector<double> v(n);
@@ -41,11 +32,11 @@ struct SessionReader::Impl {
 
 SessionReader::SessionReader(const std::string& path) : impl_(std::make_unique<Impl>()), path_(path) {
   install_hdf5_error_handler();
-  read_guard(path, "opening the session file", [&] {
+  hdf5_read_guard(path, "opening the session file", [&] {
     impl_->file.openFile(path, H5F_ACC_RDONLY);
     return 0;
   });
-  read_guard(path, "reading /grid (is this a granflow session file?)", [&] {
+  hdf5_read_guard(path, "reading /grid (is this a granflow session file?)", [&] {
     H5::Group g = impl_->file.openGroup("/grid");
     auto int_attr = [&](const char* name) {
       int v = 0;
@@ -65,7 +56,7 @@ SessionReader::SessionReader(const std::string& path) : impl_(std::make_unique<I
     g.openAttribute("origin").read(H5::PredType::NATIVE_DOUBLE, grid_.origin);
     return 0;
   });
-  read_guard(path, "reading /frames", [&] {
+  hdf5_read_guard(path, "reading /frames", [&] {
     H5::DataSet t = impl_->file.openDataSet("/frames/time");
     hsize_t n = 0;
     t.getSpace().getSimpleExtentDims(&n);
@@ -105,7 +96,7 @@ SessionFrame SessionReader::frame(size_t index) const {
     H5::DataSpace mem(1, &n);
     ds.read(out.data(), H5::PredType::NATIVE_FLOAT, mem, file);
   };
-  read_guard(path_, fmt::format("reading frame {}", index), [&] {
+  hdf5_read_guard(path_, fmt::format("reading frame {}", index), [&] {
     read(impl_->phi, f.phi, 0);
     read(impl_->velocity, f.velocity, 3);
     read(impl_->stress, f.stress, 6);

@@ -29,15 +29,6 @@ namespace {
 constexpr hsize_t kTensor6FromSession[6] = {0, 5, 4, 1, 3, 2};
 constexpr int kDeflateLevel = 1;
 
-/// Runs `f`; an H5::Exception becomes DataError "<path>: <what>: <cause>".
-template <class F>
-auto read_guard(const std::string& path, const std::string& what, F&& f) -> decltype(f()) {
-  try {
-    return hdf5_guard(path, what, std::forward<F>(f));
-  } catch (const OutputError& e) {
-    throw DataError(e.what());
-  }
-}
 
 /// An HDF5 C call's result; a negative one becomes H5::Exception (caught by the guards).
 template <class T>
@@ -74,7 +65,7 @@ H5::H5File open_session(const std::string& path) {
     return H5::H5File(path, H5F_ACC_RDONLY);
   } catch (const H5::Exception&) {
     // A live SWMR recording opens only for SWMR reading.
-    return read_guard(path, "opening the session file (not HDF5, or truncated?)",
+    return hdf5_read_guard(path, "opening the session file (not HDF5, or truncated?)",
                       [&] { return H5::H5File(path, H5F_ACC_RDONLY | H5F_ACC_SWMR_READ); });
   }
 }
@@ -88,7 +79,7 @@ std::vector<double> read_doubles(const H5::DataSet& ds) {
 
 SessionLayout read_layout(const H5::H5File& file, const std::string& path) {
   SessionLayout s;
-  read_guard(path, "not a granflow session file (root attribute format)", [&] {
+  hdf5_read_guard(path, "not a granflow session file (root attribute format)", [&] {
     H5::Attribute format = file.openAttribute("format");
     std::string value;
     format.read(format.getStrType(), value);
@@ -100,7 +91,7 @@ SessionLayout read_layout(const H5::H5File& file, const std::string& path) {
       throw DataError(fmt::format("{}: session format_version {} (this granflow reads 1 and 2)", path, version));
     return 0;
   });
-  read_guard(path, "reading /grid", [&] {
+  hdf5_read_guard(path, "reading /grid", [&] {
     H5::Group g = file.openGroup("/grid");
     g.openAttribute("nx").read(H5::PredType::NATIVE_INT, &s.nx);
     g.openAttribute("ny").read(H5::PredType::NATIVE_INT, &s.ny);
@@ -112,7 +103,7 @@ SessionLayout read_layout(const H5::H5File& file, const std::string& path) {
   });
   if (s.nx < 1 || s.ny < 1 || s.nz < 1 || !(s.h > 0) || !(s.hy > 0))
     throw DataError(fmt::format("{}: bad /grid: {} x {} x {} cells, h = {}, hy = {}", path, s.nx, s.ny, s.nz, s.h, s.hy));
-  read_guard(path, "reading /frames", [&] {
+  hdf5_read_guard(path, "reading /frames", [&] {
     s.time = read_doubles(file.openDataSet("/frames/time"));
     const auto field = [&](const char* name, hsize_t components) {
       std::vector<hsize_t> dims = dims_of(file.openDataSet(name));
@@ -133,9 +124,9 @@ SessionLayout read_layout(const H5::H5File& file, const std::string& path) {
   });
   if (s.time.empty()) throw DataError(fmt::format("{}: the session has no frames", path));
 
-  s.particles = read_guard(path, "looking for /particles", [&] { return file.nameExists("/particles"); });
+  s.particles = hdf5_read_guard(path, "looking for /particles", [&] { return file.nameExists("/particles"); });
   if (s.particles) {
-    read_guard(path, "reading /particles/all", [&] {
+    hdf5_read_guard(path, "reading /particles/all", [&] {
       s.snapshot_time = read_doubles(file.openDataSet("/particles/all/position/time"));
       const hsize_t snapshots = s.snapshot_time.size();
       H5::DataSet position = file.openDataSet("/particles/all/position/value");
@@ -282,14 +273,14 @@ void write_companion(const std::string& path, const H5::H5File& session, const S
     return H5::H5File(path, H5F_ACC_TRUNC, H5::FileCreatPropList::DEFAULT, access);
   });
   H5::DataSet velocity_ds, stress_ds;
-  read_guard(session_path, "reading /frames", [&] {
+  hdf5_read_guard(session_path, "reading /frames", [&] {
     velocity_ds = session.openDataSet("/frames/velocity");
     stress_ds = session.openDataSet("/frames/stress");
     return 0;
   });
   std::vector<float> velocity, stress, speed(s.cells()), pressure(s.cells());
   for (hsize_t k = 0; k < s.time.size(); ++k) {
-    read_guard(session_path, fmt::format("reading frame {}", k), [&] {
+    hdf5_read_guard(session_path, fmt::format("reading frame {}", k), [&] {
       read_frame(velocity_ds, s, k, 3, velocity);
       read_frame(stress_ds, s, k, 6, stress);
       return 0;
