@@ -179,6 +179,8 @@ std::string status_text(const granflow::Status& s) {
   line("steps", fmt::format("{} continuum, {} discrete", s.continuum_steps(), s.discrete_steps()));
   line("particles", fmt::format("{} in, {} discharged ({:.4g} per tau)", s.particles(), s.discharged(),
                                 s.discharge_rate()));
+  line("clamps", fmt::format("{:.3g} d^3 solid (phi bounds), {} particle advections stopped at a wall",
+                             s.solid_clamped(), s.particles_pushed_inside()));
   for (const auto& phase : s.phases()) line(("  " + phase.name()).c_str(), fmt::format("{:.4g} s", phase.seconds()));
   return out;
 }
@@ -198,6 +200,8 @@ std::string status_json(const granflow::Status& s) {
       .add("particles", static_cast<std::uint64_t>(s.particles()))
       .add("discharged", static_cast<std::uint64_t>(s.discharged()))
       .add("discharge_rate", s.discharge_rate())
+      .add("solid_clamped", s.solid_clamped())
+      .add("particles_pushed_inside", static_cast<std::uint64_t>(s.particles_pushed_inside()))
       .add("health", s.health())
       .add("health_message", s.health_message())
       .add_raw("phases", phases.str());

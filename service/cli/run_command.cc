@@ -300,6 +300,14 @@ int run_command(const RunOptions& o) {
     summary.dt = solver.dt();
     summary.discharged_mass = solver.discharged_mass();
     summary.phi_mean = model->phi_mean();
+    summary.clamps = model->clamps();
+    const ClampTally& clamps = *summary.clamps;
+    logger("model")->info(
+        "clamps: phi capped {:.3g} d^3 in the transport, {:.3g} d^3 in the feedback (most at once {:.3g}; {} cell "
+        "updates), floored {:.3g} d^3, stranded {:.3g} d^3; {} particle advections stopped at a wall (largest {:.3g} d)",
+        clamps.phi.capped, clamps.phi.feedback_capped, clamps.phi.feedback_capped_largest, clamps.phi.capped_cells,
+        clamps.phi.floored, clamps.phi.stranded,
+        clamps.particles.pushed_inside, clamps.particles.largest_push);
     if (model->coupled()) {
       summary.particles_initial = model->particles_initial();
       summary.particles_final = model->particles_in();

@@ -79,6 +79,9 @@ long RunModel::particles_in() const { return coupled_ ? long(coupled_->particles
 long RunModel::discharged() const { return coupled_ ? coupled_->discharged() : 0; }
 long RunModel::discrete_steps() const { return coupled_ ? coupled_->discrete_steps() : 0; }
 double RunModel::max_overlap() const { return coupled_ ? coupled_->max_overlap() : 0.0; }
+ClampTally RunModel::clamps() const {
+  return coupled_ ? coupled_->clamps() : ClampTally{continuum().state().phi_clamps, {}};
+}
 
 std::vector<std::pair<std::string, double>> RunModel::phases() const {
   std::vector<std::pair<std::string, double>> out;

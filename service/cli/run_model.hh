@@ -63,6 +63,9 @@ class RunModel {
   long discharged() const;         ///< cumulative count out through the orifice
   long discrete_steps() const;     ///< discrete steps since t = 0
   double max_overlap() const;      ///< largest overlap after the last relaxation, d
+  /// What the model's bounds changed since t = 0 (model/clamp_tally.hh; the
+  /// particles' part is zero for the continuum alone).
+  ClampTally clamps() const;
 
   /// Wall seconds per named phase: the continuum's, then the discrete ones
   /// (advect, relax, deposit) for the coupled model.

@@ -58,6 +58,19 @@ std::string summary_to_json(const RunSummary& s) {
   field("discharged", json_optional(s.discharged));
   field("discrete_steps", json_optional(s.discrete_steps));
   field("max_overlap", json_optional(s.max_overlap));
+  if (s.clamps) {
+    const ClampTally& c = *s.clamps;
+    field("clamps", fmt::format("{{\"phi_capped\": {}, \"phi_feedback_capped\": {}, "
+                                "\"phi_feedback_capped_largest\": {}, \"phi_floored\": {}, \"phi_stranded\": {}, "
+                                "\"phi_capped_cells\": {}, \"particles_pushed_inside\": {}, "
+                                "\"particle_push_largest\": {}}}",
+                                json_number(c.phi.capped), json_number(c.phi.feedback_capped),
+                                json_number(c.phi.feedback_capped_largest), json_number(c.phi.floored),
+                                json_number(c.phi.stranded), c.phi.capped_cells, c.particles.pushed_inside,
+                                json_number(c.particles.largest_push)));
+  } else {
+    field("clamps", "null");
+  }
   field("phases", phases);
   return out + "\n}\n";
 }

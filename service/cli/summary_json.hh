@@ -7,6 +7,10 @@
 //   discharged_mass (m), phi_mean (mean phi of the cells full of material);
 //   coupled runs: particles_initial, particles_final, discharged (counts),
 //   discrete_steps, max_overlap (d; after the last relaxation);
+//   clamps {phi_capped, phi_feedback_capped, phi_feedback_capped_largest,
+//   phi_floored, phi_stranded (solid volume, d^3),
+//   phi_capped_cells, particles_pushed_inside, particle_push_largest (d)}:
+//   what the model's bounds changed since t = 0 (model/clamp_tally.hh);
 //   phases {name: wall seconds} (continuum phases, then advect, relax, deposit).
 // A value that is not known (the run failed before it, or a continuum-alone
 // run has no particles) is null.
@@ -17,6 +21,8 @@
 #include <string_view>
 #include <utility>
 #include <vector>
+
+#include "model/clamp_tally.hh"
 
 namespace granflow {
 
@@ -40,6 +46,7 @@ struct RunSummary {
   std::optional<long> discharged;         ///< coupled: particles out through the orifice
   std::optional<long> discrete_steps;     ///< coupled: discrete steps since t = 0
   std::optional<double> max_overlap;      ///< coupled: largest overlap after the last relaxation, d
+  std::optional<ClampTally> clamps;       ///< what the bounds changed since t = 0
   std::vector<std::pair<std::string, double>> phases;  ///< wall seconds per step phase
 };
 

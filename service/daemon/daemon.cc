@@ -351,6 +351,9 @@ void Daemon::publish_status(Clock::time_point now) {
   status.particles(static_cast<uint64_t>(model_->particles_in()));
   status.discharged(static_cast<uint64_t>(discharged));
   status.discharge_rate(sim > 0 ? (discharged - status_discharged_) / sim : 0);
+  const ClampTally clamps = model_->clamps();
+  status.solid_clamped(clamps.phi.capped + clamps.phi.feedback_capped + clamps.phi.floored + clamps.phi.stranded);
+  status.particles_pushed_inside(static_cast<uint64_t>(clamps.particles.pushed_inside));
   // Lagging: a dropped backlog, or a measured pace well below the requested
   // one over an interval spent running.
   if (interval_running_ && mode() == Mode::running && !pacer_.unpaced() && wall > 0.2 &&

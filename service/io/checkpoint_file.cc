@@ -99,6 +99,12 @@ void write_file(const std::string& path, const Checkpoint& c) {
   write_double(cont, "plate_height", f.plate_height);
   write_double(cont, "discharged_mass", f.discharged_mass);
   write_double(cont, "wave_speed", m.continuum.wave_speed);
+  write_double(cont, "phi_capped", f.phi_clamps.capped);
+  write_double(cont, "phi_feedback_capped", f.phi_clamps.feedback_capped);
+  write_double(cont, "phi_feedback_capped_largest", f.phi_clamps.feedback_capped_largest);
+  write_double(cont, "phi_floored", f.phi_clamps.floored);
+  write_double(cont, "phi_stranded", f.phi_clamps.stranded);
+  write_int64(cont, "phi_capped_cells", f.phi_clamps.capped_cells);
 
   if (m.discrete) {
     const DiscreteState& d = *m.discrete;
@@ -126,6 +132,9 @@ void write_file(const std::string& path, const Checkpoint& c) {
     write_int64(disc, "last_active", d.last_active);
     write_scalar(disc, "recycle_state", H5::PredType::NATIVE_UINT64, d.recycle_state);
     write_int64(disc, "next_id", d.next_id);
+    write_int64(disc, "particles_pushed_inside", d.particle_clamps.pushed_inside);
+    write_double(disc, "particle_push_largest", d.particle_clamps.largest_push);
+    write_double(disc, "particle_push_total", d.particle_clamps.total_push);
   }
   file.flush(H5F_SCOPE_GLOBAL);
   file.close();
@@ -259,6 +268,12 @@ Checkpoint read_file(const std::string& path) {
   f.plate_height = r.real(cont, "plate_height", cw);
   f.discharged_mass = r.real(cont, "discharged_mass", cw);
   c.state.continuum.wave_speed = r.real(cont, "wave_speed", cw);
+  f.phi_clamps.capped = r.real(cont, "phi_capped", cw);
+  f.phi_clamps.feedback_capped = r.real(cont, "phi_feedback_capped", cw);
+  f.phi_clamps.feedback_capped_largest = r.real(cont, "phi_feedback_capped_largest", cw);
+  f.phi_clamps.floored = r.real(cont, "phi_floored", cw);
+  f.phi_clamps.stranded = r.real(cont, "phi_stranded", cw);
+  f.phi_clamps.capped_cells = r.int64(cont, "phi_capped_cells", cw);
 
   if (model == "coupled") {
     const std::string dw = "/discrete", pw = "/discrete/particles";
@@ -286,6 +301,9 @@ Checkpoint read_file(const std::string& path) {
     d.last_active = r.int64(disc, "last_active", dw);
     d.recycle_state = r.scalar<std::uint64_t>(disc, "recycle_state", H5::PredType::NATIVE_UINT64, dw);
     d.next_id = r.int64(disc, "next_id", dw);
+    d.particle_clamps.pushed_inside = r.int64(disc, "particles_pushed_inside", dw);
+    d.particle_clamps.largest_push = r.real(disc, "particle_push_largest", dw);
+    d.particle_clamps.total_push = r.real(disc, "particle_push_total", dw);
   }
   return c;
 }

@@ -22,7 +22,7 @@ namespace fs = std::filesystem;
 
 constexpr char kMagic[8] = {'G', 'F', 'P', 'A', 'C', 'K', '\0', '\1'};
 /// Bump when the generator changes what it makes: old cache files stop matching.
-constexpr std::uint64_t kGeneratorVersion = 1;
+constexpr std::uint64_t kGeneratorVersion = 2;  // 2: rest tested from min(8 tau, settle_time / 2)
 
 std::uint64_t fnv1a(const unsigned char* data, size_t n, std::uint64_t h = 0xcbf29ce484222325ULL) {
   for (size_t i = 0; i < n; ++i) h = (h ^ data[i]) * 0x100000001b3ULL;

@@ -387,7 +387,9 @@ void ContinuumSolver::transport() {
   recompute_fill();
   const PhiTransportInput input{level_set_before, fill_before, state_.fill, plate_before, solid_fraction_, dt, kPhiMax,
                                 [this](int i) { return boundaries_.face_open_fraction(state_, i); }};
-  state_.discharged_mass += kSolidDensity * advect_phi(g, state_.velocity, input, state_.phi);
+  const PhiTransportResult moved = advect_phi(g, state_.velocity, input, state_.phi);
+  state_.discharged_mass += kSolidDensity * moved.discharged;
+  add_to(state_.phi_clamps, moved.clamps);
 }
 
 void ContinuumSolver::check_solution() const {
@@ -460,6 +462,7 @@ void ContinuumSolver::set_packing_fraction(const std::vector<double>& solid_frac
   // each column it is folded down into the first cell holding material (as the
   // kernel folds weight back at the walls). Then phi, the packing of the
   // material part of a cell, is solid / fill.
+  PhiClampTally clamped;
   for (int j = 0; j < g.ny; ++j)
     for (int i = 0; i < g.nx; ++i) {
       double carried = 0;
@@ -471,9 +474,18 @@ void ContinuumSolver::set_packing_fraction(const std::vector<double>& solid_frac
           continue;
         }
         carried = 0;
+        const double room = kPhiMax * state_.fill[c];
+        if (solid > room) {
+          clamped.feedback_capped += (solid - room) * g.cell_volume();
+          ++clamped.capped_cells;
+        }
         state_.phi[c] = std::min(kPhiMax, solid / state_.fill[c]);
       }
+      // Solid carried below the lowest cell holding material: none in the column to take it.
+      if (carried > 0) clamped.stranded += carried * g.cell_volume();
     }
+  clamped.feedback_capped_largest = clamped.feedback_capped;
+  add_to(state_.phi_clamps, clamped);
 }
 
 void ContinuumSolver::nudge_surface(const std::vector<double>& solid_fraction, double reference_phi, double weight) {

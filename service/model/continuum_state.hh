@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "clamp_tally.hh"
 #include "grid.hh"
 
 namespace granflow {
@@ -49,6 +50,7 @@ struct ContinuumState {
   double push_speed = 0.0;    ///< plate speed, d / tau, positive up
   double plate_height = 0.0;  ///< plate top z_p, d
   double discharged_mass = 0.0;  ///< mass that has left through the orifice, m
+  PhiClampTally phi_clamps;      ///< what the phi bounds changed since t = 0 (clamp_tally.hh)
 };
 
 }  // namespace granflow

@@ -144,6 +144,7 @@ void CoupledModel::advect() {
     ++last_active_;
     const double r = 0.5 * particles_.diameter[p];
     double x = particles_.x[p] + dx, y = particles_.y[p] + dy, z = particles_.z[p] + dz;
+    const double x_free = x, z_free = z;
     x = std::clamp(x, r, w.width - r);  // stopped at the side walls
     y = std::fmod(y, w.depth);
     if (y < 0) y += w.depth;
@@ -153,6 +154,12 @@ void CoupledModel::advect() {
       z = std::max(z, w.plate_z + r);  // particles stay above the plate
     else if (!over_slot)
       z = std::max(z, r);  // stopped at the closed base
+    const double push = std::abs(x - x_free) + std::abs(z - z_free);
+    if (push > 0) {
+      ++particle_clamps_.pushed_inside;
+      particle_clamps_.total_push += push;
+      particle_clamps_.largest_push = std::max(particle_clamps_.largest_push, push);
+    }
     particles_.x[p] = x, particles_.y[p] = y, particles_.z[p] = z;
   }
 }
@@ -234,6 +241,7 @@ ModelState CoupledModel::capture() const {
   d.last_active = std::int64_t(last_active_);
   d.recycle_state = recycle_state_;
   d.next_id = next_id_;
+  d.particle_clamps = particle_clamps_;
   return m;
 }
 
@@ -265,6 +273,7 @@ void CoupledModel::restore(const ModelState& m) {
   last_active_ = size_t(d.last_active);
   recycle_state_ = d.recycle_state;
   next_id_ = d.next_id;
+  particle_clamps_ = d.particle_clamps;
   relaxation_.set_walls(walls());
 }
 

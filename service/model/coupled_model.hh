@@ -61,6 +61,9 @@ class CoupledModel {
   double max_overlap() const { return max_overlap_; }  ///< after the last relaxation, d
   /// Particles advected and relaxed at the last discrete step (the rest skipped).
   size_t last_active() const { return last_active_; }
+  /// What the bounds changed since t = 0: the continuum's phi clamps and the
+  /// particles stopped at walls (clamp_tally.hh).
+  ClampTally clamps() const { return {continuum_.state().phi_clamps, particle_clamps_}; }
   // --- checkpoints (model_state.hh) ---
   /// The continuum's and the discrete phase's state, at a step boundary.
   ModelState capture() const;
@@ -108,6 +111,7 @@ class CoupledModel {
   size_t last_active_ = 0;
   std::uint64_t recycle_state_;        ///< PRNG state of the recycling positions
   std::int64_t next_id_ = 0;
+  ParticleClampTally particle_clamps_;  ///< advections stopped at a wall since t = 0
 };
 
 }  // namespace granflow

@@ -48,6 +48,7 @@ struct DiscreteState {
   std::int64_t last_active = 0;        ///< particles moved at the last discrete step
   std::uint64_t recycle_state = 0;     ///< splitmix64 state of the recycling positions
   std::int64_t next_id = 0;            ///< id the next recycled particle gets
+  ParticleClampTally particle_clamps;  ///< advections stopped at a wall since t = 0
 };
 
 /// The whole model: the continuum, and the discrete phase for coupled runs.

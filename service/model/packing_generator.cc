@@ -140,14 +140,21 @@ void place(const PackingRequest& q, Random& rng, State& s, double& column_top) {
 }
 
 /// Damped soft-sphere dynamics under gravity until at rest or settle_time.
-int settle(const PackingRequest& q, State& s, double column_top) {
+/// Rest (every speed below kRestSpeed) is tested from kMinSettleTime on, or
+/// from half of settle_time when that is shorter (the bounds were 8 tau and
+/// settle_time, so a settling under 8 tau never tested for rest; in practice
+/// a pile rattles above kRestSpeed for longer than that: a 10 x 4 x 10 d pile
+/// comes to rest after 29 tau). Returns the steps run; `max_speed` is the
+/// largest speed at the last step, sqrt(g d).
+int settle(const PackingRequest& q, State& s, double column_top, double& max_speed) {
   const size_t n = s.size();
   SphereBins bins(q.width, q.depth, column_top + 2 * q.diameter_max, q.diameter_max);
   const double mu = q.friction, W = q.width;
   const int max_steps = static_cast<int>(std::ceil(q.settle_time / kTimeStep));
-  const int min_steps = static_cast<int>(kMinSettleTime / kTimeStep);
+  const int min_steps = std::min(static_cast<int>(kMinSettleTime / kTimeStep), max_steps / 2);
   const double damp = 2 * kDampingRatio * std::sqrt(kStiffness);  // times sqrt(m_eff)
   int step = 0;
+  double vmax2 = 0;
   for (; step < max_steps; ++step) {
     if (step % 50 == 0) {  // keep memory order close to cell order
       bins.build(s.x.data(), s.y.data(), s.z.data(), n);
@@ -180,7 +187,7 @@ int settle(const PackingRequest& q, State& s, double column_top) {
       s.fx[i] += fx, s.fy[i] += fy, s.fz[i] += fz;
       s.fx[j] -= fx, s.fy[j] -= fy, s.fz[j] -= fz;
     });
-    double vmax2 = 0;
+    vmax2 = 0;
     for (size_t i = 0; i < n; ++i) {
       double fx, fy, fz;
       const double ri = s.r[i];
@@ -205,6 +212,7 @@ int settle(const PackingRequest& q, State& s, double column_top) {
     }
     if (step >= min_steps && vmax2 < kRestSpeed * kRestSpeed) break;
   }
+  max_speed = std::sqrt(vmax2);
   return step;
 }
 
@@ -284,7 +292,7 @@ Particles generate_packing(const PackingRequest& q, PackingStats* stats) {
     st.relax_sweeps += relax(q, s, lid, kGrowthSweeps, kGrowthTarget, worst);
   }
   if (q.settle_time > 0) {
-    st.settle_steps = settle(q, s, lid);
+    st.settle_steps = settle(q, s, lid, st.settle_max_speed);
   }
   // The lid stays for the last sweeps: without it the compressed top would swell.
   st.relax_sweeps += relax(q, s, lid, kMaxRelaxSweeps, kRelaxTarget, worst);

@@ -38,7 +38,8 @@ struct PackingRequest {
 
 /// Figures of one generation, for logs and tests.
 struct PackingStats {
-  int settle_steps = 0;      ///< dynamics steps run
+  int settle_steps = 0;      ///< dynamics steps run (fewer than settle_time / 0.004 tau: stopped at rest)
+  double settle_max_speed = 0;  ///< largest particle speed when the settling stopped, sqrt(g d)
   int relax_sweeps = 0;      ///< overlap relaxation sweeps run
   size_t placed = 0;         ///< spheres placed before the top was cut
   double max_overlap = 0;    ///< largest pair or wall overlap at the end, d

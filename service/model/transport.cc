@@ -50,8 +50,8 @@ void advect_upwind(const Grid& g, const std::vector<double>& cell_velocity, doub
       }
 }
 
-double advect_phi(const Grid& g, const std::vector<double>& node_velocity, const PhiTransportInput& in,
-                  std::vector<double>& phi) {
+PhiTransportResult advect_phi(const Grid& g, const std::vector<double>& node_velocity, const PhiTransportInput& in,
+                              std::vector<double>& phi) {
   const std::vector<double> old = phi;
   auto node_u = [&](int i, int j, int k, int comp) { return node_velocity[3 * g.node(i, j, k) + comp]; };
   // Face-normal velocity: mean of the 4 nodes of the face.
@@ -69,7 +69,9 @@ double advect_phi(const Grid& g, const std::vector<double>& node_velocity, const
     return std::clamp(0.5 - 0.5 * (in.level_set[a] + in.level_set[b]) / g.h, 0.0, 1.0);
   };
   const double ax = g.hy * g.h, ay = g.h * g.h, az = g.h * g.hy, volume = g.cell_volume(), dt = in.dt;
-  double discharged = 0.0;
+  PhiTransportResult result;
+  double& discharged = result.discharged;
+  PhiClampTally& clamps = result.clamps;
   // Net outflow of solid volume from each cell, accumulated face by face, d^3.
   std::vector<double> outflow(g.cells(), 0.0);
   auto flux = [&](size_t low, size_t high, double u, double area) {
@@ -112,12 +114,32 @@ double advect_phi(const Grid& g, const std::vector<double>& node_velocity, const
         const double room = in.phi_max * in.fill_after[c];
         const bool squeezed = in.plate_after[c] > in.plate_before[c];
         if (solid[c] <= room || (!squeezed && in.fill_after[c] <= 1e-9)) continue;
-        if (k + 1 < g.nz) solid[g.cell(i, j, k + 1)] += solid[c] - room;
+        if (k + 1 < g.nz) {
+          solid[g.cell(i, j, k + 1)] += solid[c] - room;
+        } else {  // the top row: nowhere to go
+          clamps.capped += (solid[c] - room) * volume;
+          ++clamps.capped_cells;
+        }
         solid[c] = room;
       }
-  for (size_t c = 0; c < g.cells(); ++c)
-    if (in.fill_after[c] > 1e-9) phi[c] = std::clamp(solid[c] / in.fill_after[c], 0.0, in.phi_max);
-  return discharged;
+  for (size_t c = 0; c < g.cells(); ++c) {
+    if (in.fill_after[c] <= 1e-9) {  // the surface left the cell: what it held leaves the mass
+      if (solid[c] > 0) clamps.stranded += solid[c] * volume;
+      else clamps.floored -= solid[c] * volume;
+      continue;
+    }
+    if (solid[c] < 0) {
+      clamps.floored -= solid[c] * volume;
+      phi[c] = 0.0;
+    } else if (solid[c] > in.phi_max * in.fill_after[c]) {
+      clamps.capped += (solid[c] - in.phi_max * in.fill_after[c]) * volume;
+      ++clamps.capped_cells;
+      phi[c] = in.phi_max;
+    } else {  // min: solid == room can divide to one ulp above phi_max
+      phi[c] = std::min(solid[c] / in.fill_after[c], in.phi_max);
+    }
+  }
+  return result;
 }
 
 }  // namespace granflow

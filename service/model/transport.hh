@@ -8,6 +8,7 @@
 #include <functional>
 #include <vector>
 
+#include "clamp_tally.hh"
 #include "grid.hh"
 
 namespace granflow {
@@ -35,6 +36,13 @@ struct PhiTransportInput {
   std::function<double(int)> orifice_open;  ///< open part of the base face under column i
 };
 
+/// What one advect_phi call moved out through the base and what its bounds
+/// changed (clamp_tally.hh), solid volume, d^3.
+struct PhiTransportResult {
+  double discharged = 0;
+  PhiClampTally clamps;
+};
+
 /// Conservative transport of the solid volume phi * fill * V over dt, then
 /// phi = solid / (fill_after V): mass moves only across faces and out of the
 /// orifice, whatever the level set does. A face carries u A dt times the
@@ -44,8 +52,10 @@ struct PhiTransportInput {
 /// fluxes empty it the excess moves to the cell above. Side-wall faces carry
 /// no flux (zero normal velocity); base faces only outward through the open
 /// slot; the top lets material out. Returns the solid volume that left through
-/// the base, d^3 (mass = rho_s times it).
-double advect_phi(const Grid& g, const std::vector<double>& node_velocity, const PhiTransportInput& input,
+/// the base, d^3 (mass = rho_s times it), and what the bounds removed or added:
+/// excess above phi_max in the top row, solid left in a cell whose fill went
+/// to 0, and the floor at 0.
+PhiTransportResult advect_phi(const Grid& g, const std::vector<double>& node_velocity, const PhiTransportInput& input,
                   std::vector<double>& phi);
 
 }  // namespace granflow

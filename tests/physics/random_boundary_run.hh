@@ -63,6 +63,8 @@ struct RandomRunReport {
   double max_plate = 0;         ///< highest plate position, d
   double min_speed_cmd = 0, max_speed_cmd = 0;  ///< commanded plate speeds, d/tau
   double max_overlap = 0;       ///< largest overlap after a relaxation, d
+  double solid = 0;             ///< the continuum's solid volume at t = 0, d^3
+  ClampTally clamps;            ///< what the model's bounds changed over the run
 };
 
 inline std::string describe(const RandomRunReport& r) {
@@ -74,7 +76,12 @@ inline std::string describe(const RandomRunReport& r) {
     << r.max_speed_cmd << " d/tau, plate up to " << r.max_plate << " d); " << r.discharged
     << " discharged and recycled, " << r.particles << " in the silo; max KE " << r.max_ke << " (bound M g H "
     << r.ke_bound << ", ratio " << r.max_ke / r.ke_bound << "), max speed " << r.max_speed << ", phi "
-    << r.phi_min << " .. " << r.phi_max << ", max overlap " << r.max_overlap;
+    << r.phi_min << " .. " << r.phi_max << ", max overlap " << r.max_overlap << "; clamps: phi capped "
+    << r.clamps.phi.capped << " d^3 by the transport, " << r.clamps.phi.feedback_capped
+    << " by the feedback (most at once " << r.clamps.phi.feedback_capped_largest << "), floored "
+    << r.clamps.phi.floored << ", stranded " << r.clamps.phi.stranded << " (solid " << r.solid << " d^3); "
+    << r.clamps.particles.pushed_inside << " particle advections stopped at a wall (largest "
+    << r.clamps.particles.largest_push << " d)";
   return s.str();
 }
 
@@ -92,6 +99,7 @@ inline RandomRunReport random_boundary_run(long steps, std::uint64_t seed) {
   }
   RandomRunReport r;
   r.ke_bound = mass * s.physics.gravity * s.container.height;
+  r.solid = model.continuum().total_mass() / kSolidDensity;
   std::uint64_t state = seed;
   auto uniform = [&] {  // splitmix64 in [0, 1)
     std::uint64_t z = (state += 0x9E3779B97F4A7C15ull);
@@ -189,6 +197,7 @@ inline RandomRunReport random_boundary_run(long steps, std::uint64_t seed) {
   r.discrete_steps = model.discrete_steps();
   r.discharged = model.discharged();
   r.particles = model.particles().size();
+  r.clamps = model.clamps();
   return r;
 }
 

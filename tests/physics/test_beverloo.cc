@@ -6,6 +6,15 @@
 // rounded to the 2.5 d grid); Q^(2/3) is linear in D (Beverloo's exponent);
 // the fitted k lies in 0.5 .. 3 d; and D = 6 at h = 2.5 and 1.25 agree within
 // 10 %.
+//
+// What this checks is the boundary, not an emergent law: over the open slot
+// the base caps the downward speed at sqrt(2 g a(x)), the fall from Beverloo's
+// free-fall arch of span D - orifice.beverloo_k d (boundaries.hh), so the
+// (D - k d)^(3/2) scaling and its independence of h are built in, and the fit
+// returns about the k the boundary was given (1.3; 1.3-1.5 measured). It
+// guards that the cap is applied across the slot's partly open faces the
+// same way at every width and spacing. The law emerging from the model
+// without the cap is issue 12's to show (nonlocal rheology, dilatancy).
 #include <gtest/gtest.h>
 
 #include <cmath>

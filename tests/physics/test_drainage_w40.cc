@@ -1,10 +1,13 @@
 // Verification 5 of issue 3: drainage of the DEM reference silo (W = 40 d,
 // depth 8, slot 6 d, from the LAMMPS packing packing_W40.txt: the shipped
-// scene config/silo_w40.toml). Before any calibration the discharge
-// rate must become steady (the two halves of 5-20 tau within 10 % of each
-// other) and lie within a factor 1.5 of the DEM's 72.3 particles per tau; the
-// flowing zone must widen with height (DEM: FWHM of -v_z 4.4, 8.5 and 16.1 d
-// at z = 0.5, 5.5 and 10.5, from ../shared/reference/dem/README.md).
+// scene config/silo_w40.toml). The discharge rate must become steady (the two
+// halves of 5-20 tau within 10 % of each other) and lie within 10 % of the
+// DEM's 72.3 particles per tau (the defaults give 68.6: -5 %); the flowing
+// zone must widen with height and its width match the DEM's (FWHM of -v_z
+// 4.4, 8.5 and 16.1 d at z = 0.5, 5.5 and 10.5, from
+// ../shared/reference/dem/README.md) within 25 % at each height (the defaults
+// give 3.8, 10.3, 13.4 d: -14 %, +21 %, -17 %; the local rheology has no
+// length scale to set the width, issue 12).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -86,10 +89,13 @@ TEST(DrainageW40, SteadyDischargeNearDemAndWideningFlowZone) {
               *std::max_element(profile[2].begin(), profile[2].end()));
   EXPECT_EQ(model.particles().size() + size_t(model.discharged()), 14784u);
   EXPECT_NEAR(first / second, 1.0, 0.1);
-  EXPECT_GT(rate, 72.3 / 1.5);
-  EXPECT_LT(rate, 72.3 * 1.5);
+  EXPECT_NEAR(rate / 72.3, 1.0, 0.10);
   EXPECT_LT(widths[0], widths[1]);
   EXPECT_LT(widths[1], widths[2]);
+  const double dem_widths[] = {4.4, 8.5, 16.1};
+  for (size_t h = 0; h < heights.size(); ++h)
+    EXPECT_NEAR(widths[h] / dem_widths[h], 1.0, 0.25) << "FWHM at z = " << heights[h] << ": " << widths[h]
+                                                      << " d against the DEM's " << dem_widths[h];
 }
 
 }  // namespace

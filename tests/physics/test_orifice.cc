@@ -24,6 +24,10 @@ double discharge(ContinuumSolver& solver) {
   return solver.discharged_mass();
 }
 
+// The flux grows with the slot width even between grid points (6, 6.5, 7 d at
+// h = 2.5): the partly open base faces count by their open fraction. With the
+// exit-speed cap of the boundary (test_beverloo.cc) this checks the boundary's
+// treatment of the slot edges, not a flow law.
 TEST(Orifice, FluxGrowsWithWidth) {
   std::vector<double> out;
   for (double w : {6.0, 6.5, 7.0}) {

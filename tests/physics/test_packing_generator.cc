@@ -140,17 +140,27 @@ TEST(PackingGenerator, KnownPackingOfSeed1) {
   EXPECT_EQ(fingerprint(p), kSeed1Fingerprint);
 }
 
-TEST(PackingGenerator, OptionalSettlingUnderGravity) {
-  PackingRequest q = small_silo();
-  q.settle_time = 2;
+TEST(PackingGenerator, OptionalSettlingStopsAtRest) {
+  // A small pile (10 x 4, filled to 10 d) given up to 60 tau (15000 steps of
+  // 0.004 tau) of settling under gravity: rest (every speed below 0.02
+  // sqrt(g d)) is tested from 8 tau on, so it stops early and is static when
+  // it stops (measured: 7318 steps, 29 tau). (Before, the rest test started after the cap whenever
+  // settle_time < 8 tau, and the test asserted the cap.)
+  PackingRequest q;
+  q.width = 10, q.depth = 4, q.fill_height = 10, q.seed = 1;
+  q.settle_time = 60;
   PackingStats st;
   const Particles p = generate_packing(q, &st);
-  EXPECT_EQ(st.settle_steps, 500);
-  const double phi = packing_fraction(p, kBox, kBulk);
-  std::printf("settled 2 tau: bulk phi %.4f, max overlap %.4f\n", phi, max_overlap(p, kBox));
-  EXPECT_GE(phi, 0.58);
-  EXPECT_LE(phi, 0.62);
-  EXPECT_LT(max_overlap(p, kBox), 0.02);
+  const PackingBox box{10, 4};
+  const double phi = packing_fraction(p, box, {2, 8, 2, 8});
+  std::printf("settled: %d steps, max speed %.4f at the end, bulk phi %.4f, max overlap %.4f, %zu particles\n",
+              st.settle_steps, st.settle_max_speed, phi, max_overlap(p, box), p.size());
+  EXPECT_GE(st.settle_steps, 2000);
+  EXPECT_LT(st.settle_steps, 15000) << "ran to the cap: never at rest";
+  EXPECT_LT(st.settle_max_speed, 0.02);
+  EXPECT_GE(phi, 0.56);
+  EXPECT_LE(phi, 0.64);
+  EXPECT_LT(max_overlap(p, box), 0.02);
 }
 
 TEST(PackingGenerator, ImpossibleRequestThrows) {

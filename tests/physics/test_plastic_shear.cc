@@ -1,7 +1,15 @@
 // Verification 3: simple shear of a patch. Past yield the stress carries
 // tau_bar = mu_y(phi) p (1e-6 relative) with p unchanged; below yield the
-// response is elastic with shear modulus G (1 %).
+// response is elastic with shear modulus G (1 %). The expected friction is
+// written here from the stated laws and the default numbers (DESIGN.md §3),
+// not taken from the YieldLaw under test:
+//   mu_y(phi) = clamp(0.40 + 4 (phi - 0.60), 0.05, 1.0)
+//   mu(I)     = mu_y + (mu_2 - mu_y) / (I_0 / I + 1),  mu_2 = 0.9, I_0 = 0.3,
+//   I = gamma_dot d / sqrt(p / rho_s),  rho_s = 6 / pi.
 #include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
 
 #include "model/yield_law.hh"
 #include "scenes.hh"
@@ -12,6 +20,9 @@ namespace {
 struct ShearResult {
   double p, tau_bar, sxz;
 };
+
+/// The default Drucker-Prager friction, from its formula.
+double mu_y_closed_form(double phi) { return std::clamp(0.40 + 4.0 * (phi - 0.60), 0.05, 1.0); }
 
 ShearResult shear_patch(double strain, double phi, double rate = 0.05, bool rate_dependent = false) {
   Scene s = test::patch(4, 4, 1.0);
@@ -31,7 +42,7 @@ ShearResult shear_patch(double strain, double phi, double rate = 0.05, bool rate
 TEST(PlasticShear, AtYieldCarriesMuYTimesPressure) {
   for (double phi : {0.56, 0.60, 0.63}) {
     const ShearResult r = shear_patch(0.5, phi);
-    const double mu_y = YieldLaw(YieldParams{}).mu_y(phi);
+    const double mu_y = mu_y_closed_form(phi);
     std::printf("phi %.2f: p %.9f tau_bar/p %.9f mu_y %.9f\n", phi, r.p, r.tau_bar / r.p, mu_y);
     EXPECT_NEAR(r.p, 10.0, 1e-6 * 10.0);
     EXPECT_NEAR(r.tau_bar / (mu_y * r.p), 1.0, 1e-6);
@@ -50,21 +61,20 @@ TEST(PlasticShear, BelowYieldIsElasticWithShearModulus) {
 TEST(PlasticShear, RateDependentFrictionFollowsMuOfI) {
   // Simple shear u_x = rate z: gamma_dot = sqrt(2 D':D') = rate. At the rate
   // where I = I_0, mu(I) lies halfway between mu_y and mu_2.
-  const YieldParams params;
-  const double p = 10.0;
-  const double rate_at_i0 = params.inertial_i0 * std::sqrt(p / kSolidDensity);
+  const double p = 10.0, rho_s = 6.0 / M_PI, mu_2 = 0.9, i_0 = 0.3;
+  const double mu_y = mu_y_closed_form(0.6);  // 0.40
+  const double rate_at_i0 = i_0 * std::sqrt(p / rho_s);
   for (double factor : {0.1, 1.0, 10.0}) {
     const double rate = factor * rate_at_i0;
     const ShearResult r = shear_patch(0.5, 0.6, rate, true);
-    const double mu_y = YieldLaw(params).mu_y(0.6);
-    const double inertial = rate / std::sqrt(p / kSolidDensity);
-    const double expected = mu_y + (params.mu_2 - mu_y) / (params.inertial_i0 / inertial + 1);
-    std::printf("I %.3f: tau_bar/p %.6f, mu(I) %.6f\n", inertial, r.tau_bar / r.p, expected);
+    // I = factor I_0: mu(I) = mu_y + (mu_2 - mu_y) factor / (1 + factor).
+    const double expected = mu_y + (mu_2 - mu_y) * factor / (1 + factor);
+    std::printf("I / I_0 %.1f: tau_bar/p %.6f, mu(I) %.6f\n", factor, r.tau_bar / r.p, expected);
     EXPECT_NEAR(r.tau_bar / r.p, expected, 1e-6);
-    if (factor == 1.0) {
-      EXPECT_NEAR(expected, 0.5 * (mu_y + params.mu_2), 1e-12);
-    }
   }
+  // At I = I_0 the friction is halfway between mu_y and mu_2 (0.65).
+  const ShearResult at_i0 = shear_patch(0.5, 0.6, rate_at_i0, true);
+  EXPECT_NEAR(at_i0.tau_bar / at_i0.p, 0.65, 1e-6);
 }
 
 }  // namespace

@@ -71,6 +71,19 @@ TEST(RandomCommands, InvariantsHoldUnderACommandSequence) {
               model.max_overlap());
   EXPECT_GT(commands, 10);
   EXPECT_GT(model.discharged(), 0);
+  // phi in [0, 0.74] above holds by the clamps; what they changed is bounded
+  // here (clamp_tally.hh). The feedback caps up to 2.3 % of the solid at once
+  // (measured; the surface row, as in an ordinary drainage, test_clamps), and
+  // a plate moving up to 0.35 d/tau lifts the particles on it (largest
+  // correction 0.65 d). Bounds: about twice the measured figures.
+  const ClampTally clamps = model.clamps();
+  const double solid = model.continuum().total_mass() / kSolidDensity;
+  std::printf("clamps: phi capped %.3g d^3 by the transport, %.3g by the feedback (most at once %.3g, solid now "
+              "%.1f d^3), floored %.3g, stranded %.3g; %ld particle advections stopped at a wall (largest %.3g d)\n",
+              clamps.phi.capped, clamps.phi.feedback_capped, clamps.phi.feedback_capped_largest, solid,
+              clamps.phi.floored, clamps.phi.stranded, clamps.particles.pushed_inside, clamps.particles.largest_push);
+  EXPECT_LT(clamps.phi.feedback_capped_largest, 0.05 * solid);
+  EXPECT_LT(clamps.particles.largest_push, 1.3);
 }
 
 TEST(RandomCommands, FiftyThousandStepsOfBoundaryChangesStayBounded) {
@@ -87,6 +100,12 @@ TEST(RandomCommands, FiftyThousandStepsOfBoundaryChangesStayBounded) {
   EXPECT_GT(r.max_speed_cmd, 0.0);
   EXPECT_GT(r.discharged, 0);
   EXPECT_GT(r.max_plate, 1.0);
+  // The bounds under the random commands (clamp_tally.hh), twice what the run
+  // measured (printed above): the feedback capped at most 4.8 % of the solid
+  // at once (the surface row and the plate's partly solid cells), and the
+  // plate, jumping to 1 d/tau, lifted a particle by 0.67 d at most.
+  EXPECT_LT(r.clamps.phi.feedback_capped_largest, 0.10 * r.solid);
+  EXPECT_LT(r.clamps.particles.largest_push, 1.35);
 }
 
 }  // namespace
