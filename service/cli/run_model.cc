@@ -106,9 +106,16 @@ double RunModel::phi_mean() const {
 FrameView RunModel::frame(std::vector<double>& velocity) const {
   const ContinuumSolver& s = continuum();
   velocity = s.cell_velocity();
+  frame_phi_ = s.phi();
+  const std::vector<double>& fill = s.fill();
+  for (size_t c = 0; c < fill.size(); ++c)
+    if (fill[c] <= 0.0) {
+      frame_phi_[c] = 0.0;
+      velocity[3 * c] = velocity[3 * c + 1] = velocity[3 * c + 2] = 0.0;
+    }
   return {.time = s.time(),
           .step = s.steps(),
-          .phi = s.phi(),
+          .phi = frame_phi_,
           .velocity = velocity,
           .stress = s.stress(),
           .surface = s.level_set(),

@@ -76,7 +76,12 @@ class RunModel {
 
   /// The fields of the current step as the session file and the FieldFrame
   /// carry them (docs/session.md); the cell-centre velocity is computed into
-  /// `velocity` (reused between calls), which the view points into.
+  /// `velocity` (reused between calls), which the view points into. Cells
+  /// holding no material (fill 0) read phi 0 and velocity 0 (their stress is
+  /// 0 already): the model keeps a phi there for when the material returns,
+  /// and extends the velocity two node layers past the surface for the level
+  /// set, neither of which is material to show. The view's phi points into
+  /// this model's buffer, valid until the next frame().
   FrameView frame(std::vector<double>& velocity) const;
 
  private:
@@ -84,6 +89,7 @@ class RunModel {
 
   std::unique_ptr<ContinuumSolver> continuum_;  ///< the continuum alone, or null
   std::unique_ptr<CoupledModel> coupled_;       ///< the coupled model, or null
+  mutable std::vector<double> frame_phi_;       ///< frame(): phi with the empty cells at 0
 };
 
 /// The model the scene asks for: coupled from its packing (generated, cached,

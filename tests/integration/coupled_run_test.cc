@@ -23,6 +23,39 @@ using test::granflow;
 using test::python;
 
 
+TEST(CoupledRun, EmptyCellsReadPhiAndVelocityZero) {
+  // silo_w40 drained 3 tau: the cells above the pile (its surface is at 42.2 d,
+  // the container 50 d) and those the falling surface left hold no material
+  // (level set >= h/2, fill 0): the session shows phi 0 and velocity 0 there,
+  // not the model's kept phi (the scene's 0.6) or its velocity extended past
+  // the surface for the level set. Cells with material read phi > 0.
+  test::TempDir tmp;
+  const std::string h5 = tmp.file("w40.h5");
+  const auto r = granflow({"run", kW40, "--duration", "3", "--frame-every", "1", "--quiet", "--out", h5});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  H5::H5File file(h5, H5F_ACC_RDONLY);
+  const std::vector<double> phi = test::read_all(file.openDataSet("/frames/phi"));
+  const std::vector<double> surface = test::read_all(file.openDataSet("/frames/surface"));
+  const std::vector<double> velocity = test::read_all(file.openDataSet("/frames/velocity"));
+  ASSERT_EQ(phi.size(), surface.size());
+  ASSERT_EQ(velocity.size(), 3 * phi.size());
+  const double h = 2.5;
+  long empty = 0, material = 0;
+  for (size_t c = 0; c < phi.size(); ++c) {
+    if (surface[c] >= 0.5 * h) {
+      ++empty;
+      ASSERT_EQ(phi[c], 0.0) << "cell " << c << " holds no material";
+      for (int q = 0; q < 3; ++q) ASSERT_EQ(velocity[3 * c + q], 0.0) << "cell " << c;
+    } else if (surface[c] <= -0.5 * h) {
+      ++material;
+      EXPECT_GT(phi[c], 0.3) << "cell " << c << " full of material";
+    }
+  }
+  // 16 x 20 cells, 4 frames: the top three rows (above 42.5 d) are empty in every frame.
+  EXPECT_GE(empty, 3 * 16 * 4);
+  EXPECT_GT(material, 10 * 16 * 4);
+}
+
 TEST(CoupledRun, CountsSnapshotsAndSummaryAgree) {
   // silo_w40 (the DEM pile, 14,784 particles) for 1.5 tau: particles start to
   // leave after ~1 tau, so the last snapshot has absent rows.
