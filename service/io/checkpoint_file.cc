@@ -110,7 +110,7 @@ void write_file(const std::string& path, const Checkpoint& c) {
     write_doubles(parts, "diameter", d.particles.diameter);
     write_array(parts, "id", H5::PredType::NATIVE_INT64, d.particles.id);
     write_doubles(disc, "displacement", d.displacement);
-    write_array(disc, "yielded", H5::PredType::NATIVE_UINT8, d.yielded);
+    write_doubles(disc, "unrelaxed_strain", d.unrelaxed_strain);
     std::vector<double> record_time;
     std::vector<std::int64_t> record_count;
     for (const auto& [t, n] : d.discharge_record) record_time.push_back(t), record_count.push_back(n);
@@ -271,7 +271,7 @@ Checkpoint read_file(const std::string& path) {
     d.particles.diameter = r.doubles(parts, pw, "diameter", n);
     d.particles.id = r.array<std::int64_t>(parts, pw, "id", H5::PredType::NATIVE_INT64, n);
     d.displacement = r.doubles(disc, dw, "displacement", 3 * nodes);
-    d.yielded = r.array<std::uint8_t>(disc, dw, "yielded", H5::PredType::NATIVE_UINT8, cells);
+    d.unrelaxed_strain = r.doubles(disc, dw, "unrelaxed_strain", cells);
     const std::vector<double> record_time = r.doubles(disc, dw, "discharge_record_time", -1);
     const std::vector<std::int64_t> record_count =
         r.array<std::int64_t>(disc, dw, "discharge_record_count", H5::PredType::NATIVE_INT64, long(record_time.size()));

@@ -21,7 +21,7 @@
 namespace granflow {
 
 inline constexpr const char* kCheckpointFormat = "granflow-checkpoint";
-inline constexpr int kCheckpointFormatVersion = 1;
+inline constexpr int kCheckpointFormatVersion = 2;
 
 /// What a checkpoint file holds.
 struct Checkpoint {

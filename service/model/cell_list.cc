@@ -7,15 +7,15 @@
 
 namespace granflow {
 
-CellList::CellList(double width, double depth, double min_bin) : width_(width), depth_(depth), min_bin_(min_bin) {
-  VERIFY(width > 0 && depth > 0 && min_bin >= 0, "cell list needs a positive container");
+CellList::CellList(double width, double depth, double skin) : width_(width), depth_(depth), skin_(skin) {
+  VERIFY(width > 0 && depth > 0 && skin >= 0, "cell list needs a positive container and skin");
 }
 
 void CellList::build(const Particles& p) {
   const size_t n = p.size();
   VERIFY(n < std::numeric_limits<uint32_t>::max(), "too many particles for 32-bit slots");
 
-  // Bin edge >= the largest contact distance r_i + r_j <= max diameter.
+  // Bin edge >= the largest contact distance r_i + r_j <= max diameter, plus the skin.
   double d_max = 0, z_lo = 0, z_hi = 0;
   if (n > 0) z_lo = z_hi = p.z[0];
   for (size_t i = 0; i < n; ++i) {
@@ -23,7 +23,7 @@ void CellList::build(const Particles& p) {
     z_lo = std::min(z_lo, p.z[i]);
     z_hi = std::max(z_hi, p.z[i]);
   }
-  const double edge = std::max({d_max, min_bin_, 1e-12});
+  const double edge = std::max(d_max + skin_, 1e-12);
   VERIFY(std::isfinite(z_lo) && std::isfinite(z_hi), "particle position is not finite");
 
   nbx_ = std::max(1, int(width_ / edge));
@@ -40,7 +40,7 @@ void CellList::build(const Particles& p) {
 
   const size_t n_bins = size_t(nbx_) * nby_ * nbz_;
   bin_start_.assign(n_bins + 1, 0);
-  bin_index_.resize(n);
+  slot_of_.resize(n);
   sx_.resize(n), sy_.resize(n), sz_.resize(n), sr_.resize(n), order_.resize(n);
 
   // Counting sort by bin: count, prefix sum, scatter (stable in particle index).
@@ -51,12 +51,12 @@ void CellList::build(const Particles& p) {
     const int iy = std::clamp(int(y * inv_by), 0, nby_ - 1);
     const int iz = std::min(int((p.z[i] - z0_) * inv_bz), nbz_ - 1);
     const uint32_t b = uint32_t(bin_of(ix, iy, iz));
-    bin_index_[i] = b;
+    slot_of_[i] = b;
     ++bin_start_[b + 1];
   }
   for (size_t b = 0; b < n_bins; ++b) bin_start_[b + 1] += bin_start_[b];
   // Scatter with a running cursor per bin: reuse bin_start_ shifted by one.
-  std::vector<uint32_t>& cursor = bin_index_;  // overwritten in place below: bin -> slot
+  std::vector<uint32_t>& cursor = slot_of_;  // overwritten in place below: bin -> slot
   for (size_t i = 0; i < n; ++i) {
     const uint32_t slot = bin_start_[cursor[i]]++;
     cursor[i] = slot;

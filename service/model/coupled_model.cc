@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "cell_strain.hh"
 #include "errors.hh"
 
 namespace granflow {
@@ -44,8 +45,9 @@ CoupledModel::CoupledModel(const Scene& scene, Particles particles)
   phase_deposit_ = timings_.phase("deposit");
   const Grid& g = continuum_.grid();
   displacement_.assign(3 * g.nodes(), 0.0);
-  yielded_.assign(g.cells(), 0);
+  unrelaxed_strain_.assign(g.cells(), 0.0);
   initial_count_ = particles_.size();
+  for (double d : particles_.diameter) diameter_max_ = std::max(diameter_max_, d);
   for (std::int64_t id : particles_.id) next_id_ = std::max(next_id_, id + 1);
 }
 
@@ -81,11 +83,15 @@ void CoupledModel::step(double until) {
     if (s.node_mass[n] > 0)
       max_node_displacement_ = std::max(max_node_displacement_, std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]));
   }
-  for (size_t c = 0; c < g.cells(); ++c) yielded_[c] |= s.yielded[c];
   ++steps_since_discrete_;
-  const bool due = discrete_.fixed_interval > 0 ? steps_since_discrete_ >= discrete_.fixed_interval
-                                                : max_node_displacement_ >= discrete_.max_displacement ||
-                                                      continuum_.time() - time_of_discrete_ >= discrete_.max_interval;
+  bool due;
+  if (discrete_.fixed_interval > 0)
+    due = steps_since_discrete_ >= discrete_.fixed_interval;
+  else
+    due = max_node_displacement_ >= discrete_.max_displacement ||
+          continuum_.time() - time_of_discrete_ >= discrete_.max_interval ||
+          (discrete_.max_strain_overlap > 0 &&
+           max_cell_strain(g, displacement_, s.fill) * diameter_max_ >= discrete_.max_strain_overlap);
   if (due) discrete_step();
 }
 
@@ -114,34 +120,39 @@ void CoupledModel::discrete_step() {
     deposit(discrete_.surface_nudge);
   }
   std::fill(displacement_.begin(), displacement_.end(), 0.0);
-  std::fill(yielded_.begin(), yielded_.end(), 0);
   max_node_displacement_ = 0;
   steps_since_discrete_ = 0;
   time_of_discrete_ = continuum_.time();
   ++discrete_steps_;
 }
 
+void CoupledModel::choose_relaxed() {
+  const Grid& g = continuum_.grid();
+  const size_t n = particles_.size();
+  active_.assign(n, 1);
+  last_active_ = n;
+  if (!discrete_.skip_rest) return;
+  // Strain accumulated since each cell was last relaxed; the strained cells and
+  // those around them are relaxed now, and start again from zero.
+  cell_strain(g, displacement_, strain_);
+  for (size_t c = 0; c < g.cells(); ++c) unrelaxed_strain_[c] += strain_[c];
+  relaxed_cells(g, unrelaxed_strain_, discrete_.relax_strain_overlap / diameter_max_, relax_cell_);
+  for (size_t c = 0; c < g.cells(); ++c)
+    if (relax_cell_[c]) unrelaxed_strain_[c] = 0;
+  last_active_ = particles_in_cells(g, particles_, relax_cell_, active_);
+}
+
 void CoupledModel::advect() {
   const Grid& g = continuum_.grid();
   const WallGeometry w = walls();
   interpolate_nodes(g, displacement_, particles_, moved_);
+  choose_relaxed();
   const size_t n = particles_.size();
-  active_.assign(n, 1);
-  last_active_ = 0;
   const double rest_distance = discrete_.rest_speed * (continuum_.time() - time_of_discrete_);
   for (size_t p = 0; p < n; ++p) {
     const double dx = moved_.x[p], dy = moved_.y[p], dz = moved_.z[p];
-    if (discrete_.skip_rest) {
-      const double moved = std::sqrt(dx * dx + dy * dy + dz * dz);
-      const int i = std::clamp(int(particles_.x[p] / g.h), 0, g.nx - 1);
-      const int j = std::clamp(int(particles_.y[p] / g.hy), 0, g.ny - 1);
-      const int k = std::clamp(int(particles_.z[p] / g.h), 0, g.nz - 1);
-      if (moved < rest_distance && !yielded_[g.cell(i, j, k)]) {
-        active_[p] = 0;
-        continue;
-      }
-    }
-    ++last_active_;
+    // Not relaxed and at rest: left where it is.
+    if (!active_[p] && std::sqrt(dx * dx + dy * dy + dz * dz) < rest_distance) continue;
     const double r = 0.5 * particles_.diameter[p];
     double x = particles_.x[p] + dx, y = particles_.y[p] + dy, z = particles_.z[p] + dz;
     x = std::clamp(x, r, w.width - r);  // stopped at the side walls
@@ -222,7 +233,7 @@ ModelState CoupledModel::capture() const {
   DiscreteState& d = m.discrete.emplace();
   d.particles = particles_;
   d.displacement = displacement_;
-  d.yielded = yielded_;
+  d.unrelaxed_strain = unrelaxed_strain_;
   d.steps_since_discrete = steps_since_discrete_;
   d.time_of_discrete = time_of_discrete_;
   d.max_node_displacement = max_node_displacement_;
@@ -241,8 +252,8 @@ void CoupledModel::restore(const ModelState& m) {
   if (!m.discrete) throw DataError("the state has no discrete phase (a continuum-alone run), the scene is coupled");
   const DiscreteState& d = *m.discrete;
   const Grid& g = continuum_.grid();
-  if (d.displacement.size() != 3 * g.nodes() || d.yielded.size() != g.cells())
-    throw DataError("discrete arrays 'displacement' / 'yielded' do not match the scene's grid");
+  if (d.displacement.size() != 3 * g.nodes() || d.unrelaxed_strain.size() != g.cells())
+    throw DataError("discrete arrays 'displacement' / 'unrelaxed_strain' do not match the scene's grid");
   const Particles& p = d.particles;
   const size_t n = p.size();
   if (p.y.size() != n || p.z.size() != n || p.diameter.size() != n || p.id.size() != n)
@@ -252,7 +263,7 @@ void CoupledModel::restore(const ModelState& m) {
   continuum_.restore(m.continuum);
   particles_ = p;
   displacement_ = d.displacement;
-  yielded_ = d.yielded;
+  unrelaxed_strain_ = d.unrelaxed_strain;
   active_.clear();
   steps_since_discrete_ = d.steps_since_discrete;
   time_of_discrete_ = d.time_of_discrete;

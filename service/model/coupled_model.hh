@@ -9,8 +9,10 @@
 //      volume of the rest gives phi on the grid (deposition.hh), fed back to
 //      the continuum's density and yield, and the level set is nudged toward
 //      the smoothed pile surface.
-// Particles at rest (small displacement, no yield) are neither advected nor
-// relaxed when discrete.skip_rest is set.
+// The step is due when the deformation can have created overlap
+// (discrete.max_strain_overlap, cell_strain.hh), not when something merely
+// moved. With discrete.skip_rest only particles in strained cells (and one
+// cell around them) are relaxed, and particles at rest are not advected.
 #pragma once
 
 #include <cstdint>
@@ -59,7 +61,7 @@ class CoupledModel {
   /// (time, cumulative discharged count) at each discrete step that removed any.
   const std::vector<std::pair<double, long>>& discharge_record() const { return discharge_record_; }
   double max_overlap() const { return max_overlap_; }  ///< after the last relaxation, d
-  /// Particles advected and relaxed at the last discrete step (the rest skipped).
+  /// Particles relaxed at the last discrete step (the rest only advected or left alone).
   size_t last_active() const { return last_active_; }
   // --- checkpoints (model_state.hh) ---
   /// The continuum's and the discrete phase's state, at a step boundary.
@@ -75,7 +77,11 @@ class CoupledModel {
  private:
   /// Wall geometry for the relaxation from the continuum's boundary state.
   WallGeometry walls() const;
-  /// Moves the active particles by the accumulated displacement, stopped at walls.
+  /// Flags the particles to relax (active_): in cells whose unrelaxed strain
+  /// exceeds the tolerance and the cells around them; resets those cells.
+  void choose_relaxed();
+  /// Moves the particles by the accumulated displacement, stopped at walls
+  /// (with skip_rest: the relaxed ones and those not at rest).
   void advect();
   /// Removes (or recycles) particles whose centre fell below the base.
   void remove_discharged();
@@ -93,8 +99,11 @@ class CoupledModel {
   int phase_advect_, phase_relax_, phase_deposit_;
 
   std::vector<double> displacement_;   ///< accumulated sum of u dt per node, 3 per node, d
-  std::vector<std::uint8_t> yielded_;  ///< per cell: yielded at some step of the interval
-  std::vector<std::uint8_t> active_;   ///< per particle: moved at this discrete step
+  std::vector<double> unrelaxed_strain_;  ///< per cell: strain accumulated since last relaxed
+  std::vector<double> strain_;         ///< per cell: |sym grad D| of this interval (scratch)
+  std::vector<std::uint8_t> relax_cell_;  ///< per cell: its particles are relaxed (scratch)
+  std::vector<std::uint8_t> active_;   ///< per particle: relaxed at this discrete step
+  double diameter_max_ = 1.0;          ///< largest particle diameter at t = 0, d
   std::vector<double> solid_;          ///< deposited solid fraction per cell
   ParticleVectors moved_;              ///< interpolated displacement per particle, d
   long steps_since_discrete_ = 0;

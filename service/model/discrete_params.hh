@@ -11,9 +11,16 @@ struct DiscreteParams {
   /// Run the particles (the coupled model); false: the continuum alone, with
   /// phi from material.phi / phi_profile.
   bool enabled = true;
-  /// Adaptive interval (the default): a discrete step once the largest
-  /// continuum displacement accumulated at a node (sum of u dt) reaches this, d.
-  double max_displacement = 0.2;
+  /// Adaptive interval (the default): a discrete step once the overlap the
+  /// deformation accumulated since the last one can create in some material
+  /// cell, |sym grad D| d (cell_strain.hh), reaches this, d (0: not used).
+  /// A rigid motion creates none, however far it goes.
+  double max_strain_overlap = 0.05;
+  /// ... or once the largest continuum displacement accumulated at a node
+  /// (sum of u dt) reaches this, d (a bound on how far the particles are
+  /// carried by one interpolated displacement; 0.2 with max_strain_overlap = 0
+  /// is the trigger before issue 11).
+  double max_displacement = 2.0;
   /// Fixed interval instead: a discrete step every this many continuum steps
   /// (0 = adaptive; the seed used 250).
   int fixed_interval = 0;
@@ -22,10 +29,15 @@ struct DiscreteParams {
   double max_interval = 5.0;
   double relaxation = 0.8;  ///< a: fraction of each overlap removed per sweep (spot model: 0.8)
   int sweeps = 5;           ///< relaxation sweeps per discrete step
-  /// Skip particles at rest: a particle whose mean speed over the interval
-  /// (accumulated displacement / interval) is below rest_speed and whose cell
-  /// did not flow plastically during the interval is neither advected nor relaxed.
+  /// Skip the particles' work where it does nothing: only particles in cells
+  /// whose strain accumulated since they were last relaxed, times d, exceeds
+  /// relax_strain_overlap, and in the cells around those (one cell), are
+  /// relaxed; of the others, those whose mean speed over the interval
+  /// (accumulated displacement / interval) is below rest_speed are not advected
+  /// either (plug flow is advected, rest is left alone). false: every particle
+  /// is advected and relaxed at every discrete step.
   bool skip_rest = true;
+  double relax_strain_overlap = 0.01;  ///< d
   double rest_speed = 0.005;  ///< d / tau (a tenth of the seed's push speed)
   /// Discharged particles are put back on the free surface (a run without end).
   bool recycle = false;

@@ -6,9 +6,11 @@
 // What is NOT here, and why: the scene (the checkpoint file stores it as
 // text), wall-clock phase timings (not model state), per-step scratch
 // (hourglass deltas, cell-centre velocities of the step, the relaxation's
-// cell list and displacements, the particles' active flags and interpolated
-// displacements, the deposited solid fraction): each is rewritten before it
-// is read within a step. When the model grows a member that lives across
+// displacements, the particles' active flags and interpolated displacements,
+// the cell strain of an interval, the deposited solid fraction): each is
+// rewritten before it is read within a step. The relaxation's pair list is
+// not here either: it is rebuilt when it does not match the particles, and
+// the sums over it do not depend on when it was built (pair_list.hh). When the model grows a member that lives across
 // steps, it must be added here, to capture()/restore() and to the file.
 #pragma once
 
@@ -36,7 +38,7 @@ struct ContinuumSolverState {
 struct DiscreteState {
   Particles particles;                 ///< in storage order (the order the relaxation and removal see)
   std::vector<double> displacement;    ///< accumulated sum of u dt per node since the last discrete step, 3 per node, d
-  std::vector<std::uint8_t> yielded;   ///< per cell: yielded at some step of the current interval
+  std::vector<double> unrelaxed_strain;  ///< per cell: strain accumulated since the cell was last relaxed (sum of |sym grad D| per interval)
   long steps_since_discrete = 0;       ///< continuum steps since the last discrete step
   double time_of_discrete = 0;         ///< sim time of the last discrete step, tau
   double max_node_displacement = 0;    ///< largest |displacement| at a node with mass, d

@@ -7,7 +7,8 @@
 
 namespace granflow {
 
-OverlapRelaxation::OverlapRelaxation(const WallGeometry& walls) : walls_(walls), cells_(walls.width, walls.depth) {
+OverlapRelaxation::OverlapRelaxation(const WallGeometry& walls, double skin)
+    : walls_(walls), pairs_(walls.width, walls.depth, skin) {
   set_walls(walls);
 }
 
@@ -58,56 +59,89 @@ void OverlapRelaxation::wall_contacts(double x, double z, double r, Push&& push)
   }
 }
 
-OverlapMeasure OverlapRelaxation::pass(const Particles& p, double a, std::span<const std::uint8_t> active) {
+void OverlapRelaxation::load(const Particles& p, std::span<const std::uint8_t> active) {
   VERIFY(active.empty() || active.size() == p.size(), "active mask needs one flag per particle");
-  cells_.build(p);
-  const size_t n = p.size();
-  const bool move = a > 0;
-  slot_active_.resize(n);
-  for (size_t s = 0; s < n; ++s) slot_active_[s] = active.empty() ? 1 : (active[cells_.index(s)] != 0);
-  if (move) {
-    disp_x_.assign(n, 0.0), disp_y_.assign(n, 0.0), disp_z_.assign(n, 0.0);
+  const double depth = walls_.depth;
+  const auto gather = [&] {
+    const size_t n = p.size();
+    x_.resize(n), y_.resize(n), z_.resize(n), r_.resize(n), slot_active_.resize(n);
+    for (size_t s = 0; s < n; ++s) {
+      const size_t i = pairs_.index(s);
+      x_[s] = p.x[i], z_[s] = p.z[i], r_[s] = 0.5 * p.diameter[i];
+      y_[s] = p.y[i] - depth * std::floor(p.y[i] / depth);
+      slot_active_[s] = active.empty() ? 1 : (active[i] != 0);
+    }
+  };
+  if (!pairs_.matches(p)) {
+    pairs_.build(p);
+    gather();
+    return;
   }
-  double* __restrict ux = disp_x_.data();
-  double* __restrict uy = disp_y_.data();
-  double* __restrict uz = disp_z_.data();
-  const std::uint8_t* act = slot_active_.data();
+  gather();
+  if (pairs_.moved_beyond_half_skin(x_.data(), y_.data(), z_.data())) {
+    pairs_.build(p);
+    gather();
+  }
+}
+
+void OverlapRelaxation::store(Particles& p) const {
+  for (size_t s = 0, n = x_.size(); s < n; ++s) {
+    if (!slot_active_[s]) continue;
+    const size_t i = pairs_.index(s);
+    p.x[i] = x_[s], p.y[i] = y_[s], p.z[i] = z_[s];
+  }
+}
+
+OverlapMeasure OverlapRelaxation::pass(double a) {
+  const size_t n = x_.size();
+  const bool move = a > 0;
+  if (move) disp_x_.resize(n), disp_y_.resize(n), disp_z_.resize(n);
+  const double* __restrict x = x_.data();
+  const double* __restrict y = y_.data();
+  const double* __restrict z = z_.data();
+  const double* __restrict r = r_.data();
+  const std::uint8_t* __restrict act = slot_active_.data();
+  const std::uint32_t* __restrict start = pairs_.starts();
+  const std::uint32_t* __restrict neighbour = pairs_.neighbours();
+  const double depth = walls_.depth, half_depth = 0.5 * depth;
 
   OverlapMeasure m;
-  auto record = [&](double z) {
+  auto record = [&m](double ov) {
     ++m.contacts;
-    m.badness += z * z;
-    m.max_overlap = std::max(m.max_overlap, z);
+    m.badness += ov * ov;
+    m.max_overlap = std::max(m.max_overlap, ov);
   };
 
-  // With a mask, bins holding no active particle are not paired with each other.
-  if (!active.empty()) cells_.flag_bins(slot_active_, bin_active_);
-  cells_.for_each_overlap_sorted([&](uint32_t i, uint32_t j, double dx, double dy, double dz, double dist, double z) {
-    const bool ai = act[i], aj = act[j];
-    if (!ai && !aj) return;
-    record(z);
-    if (!move) return;
-    // Normal n = (x_j - x_i) / |x_j - x_i|; coincident centres: push along z.
-    double nx = 0, ny = 0, nz = 1;
-    if (dist > 0) {
-      const double inv = 1 / dist;
-      nx = dx * inv, ny = dy * inv, nz = dz * inv;
-    }
-    // Shared a z / 2 each; against an inactive particle the active one takes all of a z.
-    const double share = (ai && aj) ? 0.5 * a * z : a * z;
-    if (ai) ux[i] -= share * nx, uy[i] -= share * ny, uz[i] -= share * nz;
-    if (aj) ux[j] += share * nx, uy[j] += share * ny, uz[j] += share * nz;
-  }, active.empty() ? nullptr : bin_active_.data());
-
-  const std::vector<double>& sx = cells_.sorted_x();
-  const std::vector<double>& sz = cells_.sorted_z();
-  const std::vector<double>& sr = cells_.sorted_radius();
   for (size_t s = 0; s < n; ++s) {
     if (!act[s]) continue;
-    wall_contacts(sx[s], sz[s], sr[s], [&](double z, double nx, double nz) {
-      record(z);
-      if (move) ux[s] += a * z * nx, uz[s] += a * z * nz;  // a wall pushes alone by a z
+    const double xi = x[s], yi = y[s], zi = z[s], ri = r[s];
+    double ux = 0, uy = 0, uz = 0;  // this particle's push, gathered over its row
+    for (std::uint32_t k = start[s], end = start[s + 1]; k < end; ++k) {
+      const std::uint32_t j = neighbour[k];
+      const double dx = x[j] - xi, dz = z[j] - zi;
+      double dy = y[j] - yi;
+      dy += (dy < -half_depth ? depth : 0.0) - (dy > half_depth ? depth : 0.0);  // minimum image
+      const double reach = ri + r[j], d2 = dx * dx + dy * dy + dz * dz;
+      if (d2 >= reach * reach) continue;  // listed within the skin, not touching
+      const double dist = std::sqrt(d2), ov = reach - dist;
+      if (!act[j] || j > s) record(ov);  // each pair once
+      if (!move) continue;
+      // Normal n = (x_j - x_i) / |x_j - x_i|; coincident centres: along z, the
+      // lower particle index pushed down (the pair's two pushes stay opposite).
+      double nx = 0, ny = 0, nz = pairs_.index(s) < pairs_.index(j) ? 1.0 : -1.0;
+      if (dist > 0) {
+        const double inv = 1 / dist;
+        nx = dx * inv, ny = dy * inv, nz = dz * inv;
+      }
+      // Shared a z / 2 each; against an inactive particle the active one takes all of a z.
+      const double share = act[j] ? 0.5 * a * ov : a * ov;
+      ux -= share * nx, uy -= share * ny, uz -= share * nz;
+    }
+    wall_contacts(xi, zi, ri, [&](double ov, double nx, double nz) {
+      record(ov);
+      ux += a * ov * nx, uz += a * ov * nz;  // a wall pushes alone by a z
     });
+    if (move) disp_x_[s] = ux, disp_y_[s] = uy, disp_z_[s] = uz;
   }
   return m;
 }
@@ -118,9 +152,15 @@ RelaxationReport OverlapRelaxation::relax(Particles& p, const RelaxationParams& 
   VERIFY(params.sweeps >= 0, "sweep count must not be negative");
   RelaxationReport report;
   const double depth = walls_.depth;
+  load(p, active);
   for (bool first = true;; first = false) {
+    // The sweeps move particles too: rebuild once one has gone half the skin.
+    if (!first && pairs_.moved_beyond_half_skin(x_.data(), y_.data(), z_.data())) {
+      store(p);
+      load(p, active);
+    }
     const bool last_possible = report.sweeps == params.sweeps;
-    const OverlapMeasure m = pass(p, last_possible ? 0.0 : params.a, active);
+    const OverlapMeasure m = pass(last_possible ? 0.0 : params.a);
     if (first) {
       report.contacts_before = m.contacts;
       report.max_overlap_before = m.max_overlap;
@@ -132,21 +172,22 @@ RelaxationReport OverlapRelaxation::relax(Particles& p, const RelaxationParams& 
       break;
     }
     // Jacobi: every displacement of the sweep applied together.
-    for (size_t s = 0, n = p.size(); s < n; ++s) {
+    for (size_t s = 0, n = x_.size(); s < n; ++s) {
       if (!slot_active_[s]) continue;
-      const size_t i = cells_.index(s);
-      p.x[i] += disp_x_[s];
-      p.z[i] += disp_z_[s];
-      const double y = p.y[i] + disp_y_[s];
-      p.y[i] = y - depth * std::floor(y / depth);
+      x_[s] += disp_x_[s];
+      z_[s] += disp_z_[s];
+      const double yn = y_[s] + disp_y_[s];
+      y_[s] = yn - depth * std::floor(yn / depth);
     }
     ++report.sweeps;
   }
+  store(p);
   return report;
 }
 
 OverlapMeasure OverlapRelaxation::measure(const Particles& p, std::span<const std::uint8_t> active) {
-  return pass(p, 0.0, active);
+  load(p, active);
+  return pass(0.0);
 }
 
 }  // namespace granflow

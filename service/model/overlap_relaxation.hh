@@ -3,7 +3,9 @@
 //
 // One sweep measures every overlap at the current positions and then moves
 // all particles at once (Jacobi: no displacement of the sweep is seen by
-// another contact of the same sweep):
+// another contact of the same sweep). The pairs come from a PairList with a
+// skin (pair_list.hh), kept across sweeps and calls while it is valid; each
+// particle gathers its own push over its row (no scatter), in cell order:
 //   pair i, j overlapping by z = r_i + r_j - |x_j - x_i| > 0, normal
 //   n = (x_j - x_i) / |x_j - x_i|:      dx_i -= (a z / 2) n,  dx_j += (a z / 2) n
 //   wall overlapping particle i by z:   dx_i += a z n_wall  (n_wall into the container)
@@ -29,7 +31,7 @@
 #include <span>
 #include <vector>
 
-#include "cell_list.hh"
+#include "pair_list.hh"
 #include "particles.hh"
 
 namespace granflow {
@@ -75,27 +77,33 @@ struct OverlapMeasure {
 
 class OverlapRelaxation {
  public:
-  explicit OverlapRelaxation(const WallGeometry& walls);
+  /// skin: the pair list's skin, d (results do not depend on it, only the cost).
+  explicit OverlapRelaxation(const WallGeometry& walls, double skin = 0.3);
 
   /// Walls may move (plate, orifice) between calls; the cross-section must not.
   void set_walls(const WallGeometry& walls);
   const WallGeometry& walls() const { return walls_; }
 
-  /// Relaxes p in place: up to params.sweeps Jacobi sweeps (cell list rebuilt
-  /// each sweep), y wrapped into [0, depth). active: empty (all active) or one
-  /// flag per particle; inactive particles do not move but push active ones.
+  /// Relaxes p in place: up to params.sweeps Jacobi sweeps, y of the moved
+  /// particles wrapped into [0, depth). active: empty (all active) or one flag
+  /// per particle; inactive particles do not move but push active ones.
   RelaxationReport relax(Particles& p, const RelaxationParams& params, std::span<const std::uint8_t> active = {});
 
   /// Measures the overlaps of p (same counting as relax()) without moving it.
   OverlapMeasure measure(const Particles& p, std::span<const std::uint8_t> active = {});
 
-  /// The last sweep's cell list (built on the positions before that sweep).
-  const CellList& cell_list() const { return cells_; }
+  /// The pair list (its build count tells how often it was rebuilt).
+  const PairList& pair_list() const { return pairs_; }
 
  private:
-  /// One pass at the current positions: measures overlaps and, when a > 0,
-  /// accumulates the Jacobi displacements (in bin order) into disp_*.
-  OverlapMeasure pass(const Particles& p, double a, std::span<const std::uint8_t> active);
+  /// Copies p (positions, radii) and the active flags into slot order,
+  /// rebuilding the pair list first when it is not valid for p.
+  void load(const Particles& p, std::span<const std::uint8_t> active);
+  /// Writes the active slots' positions back to p.
+  void store(Particles& p) const;
+  /// One pass at the slot positions: measures overlaps and, when a > 0,
+  /// gathers each active slot's Jacobi displacement into disp_*.
+  OverlapMeasure pass(double a);
   /// Calls push(z, nx, nz) for each wall a particle at (x, z) of radius r
   /// overlaps: overlap z > 0, d, and the unit normal (nx, nz) pointing away
   /// from the wall into the container (the direction it pushes).
@@ -103,10 +111,10 @@ class OverlapRelaxation {
   void wall_contacts(double x, double z, double r, Push&& push) const;
 
   WallGeometry walls_;
-  CellList cells_;
+  PairList pairs_;
+  std::vector<double> x_, y_, z_, r_;             ///< positions and radii per slot (cell order), d
   std::vector<double> disp_x_, disp_y_, disp_z_;  ///< displacement of the sweep per slot, d
   std::vector<std::uint8_t> slot_active_;         ///< active flag per slot
-  std::vector<std::uint8_t> bin_active_;          ///< per cell-list bin: holds an active particle
 };
 
 }  // namespace granflow

@@ -116,7 +116,7 @@ void expect_same_state(const ModelState& a, const ModelState& b) {
   EXPECT_TRUE(same(p.particles.diameter, q.particles.diameter));
   EXPECT_TRUE(same(p.particles.id, q.particles.id));
   EXPECT_TRUE(same(p.displacement, q.displacement));
-  EXPECT_TRUE(same(p.yielded, q.yielded));
+  EXPECT_TRUE(same(p.unrelaxed_strain, q.unrelaxed_strain));
   EXPECT_EQ(p.steps_since_discrete, q.steps_since_discrete);
   EXPECT_TRUE(same_value(p.time_of_discrete, q.time_of_discrete));
   EXPECT_TRUE(same_value(p.max_node_displacement, q.max_node_displacement));

@@ -1,0 +1,241 @@
+// Issue 11: the relaxation's shortcuts change the cost, not the result.
+// - The pair list with a skin (pair_list.hh), kept across sweeps and calls
+//   until some particle has moved half the skin, relaxes exactly as a
+//   brute-force O(N^2) Jacobi sweep (to 1e-12 d), both while it is reused and
+//   after it is rebuilt.
+// - The cell strain (cell_strain.hh) vanishes for a rigid translation and
+//   rotation and measures a shear; the active set it selects (strained cells
+//   plus one cell around them) relaxes the particles exactly as relaxing all
+//   of them, when the skipped particles had no overlap.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <vector>
+
+#include "model/cell_strain.hh"
+#include "model/grid.hh"
+#include "model/overlap_relaxation.hh"
+
+namespace granflow {
+namespace {
+
+WallGeometry box(double width, double depth) {
+  WallGeometry w;
+  w.width = width;
+  w.depth = depth;
+  return w;
+}
+
+/// n spheres of diameter 0.9..1.1 at uniformly random centres (fixed seed): heavily overlapping.
+Particles random_set(size_t n, double width, double depth, double height, unsigned seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(0, 1);
+  Particles p;
+  for (size_t i = 0; i < n; ++i) {
+    const double d = 0.9 + 0.2 * u(rng), r = d / 2;
+    p.add(r + (width - d) * u(rng), depth * u(rng), r + (height - d) * u(rng), d, std::int64_t(i));
+  }
+  return p;
+}
+
+/// The documented rule (overlap_relaxation.hh) pair by pair over all N^2 pairs,
+/// in a box with side walls and a closed base: `sweeps` Jacobi sweeps.
+void brute_force_sweeps(Particles& p, const std::vector<std::uint8_t>& active, double width, double depth, double a,
+                        int sweeps) {
+  const size_t n = p.size();
+  for (int sweep = 0; sweep < sweeps; ++sweep) {
+    std::vector<double> ux(n, 0), uy(n, 0), uz(n, 0);
+    for (size_t i = 0; i < n; ++i)
+      for (size_t j = i + 1; j < n; ++j) {
+        if (!active[i] && !active[j]) continue;
+        const double dx = p.x[j] - p.x[i], dz = p.z[j] - p.z[i];
+        double dy = p.y[j] - p.y[i];
+        dy -= depth * std::round(dy / depth);
+        const double dist = std::sqrt(dx * dx + dy * dy + dz * dz);
+        const double z = 0.5 * (p.diameter[i] + p.diameter[j]) - dist;
+        if (z <= 0) continue;
+        const double share = (active[i] && active[j] ? 0.5 : 1.0) * a * z;
+        if (active[i]) ux[i] -= share * dx / dist, uy[i] -= share * dy / dist, uz[i] -= share * dz / dist;
+        if (active[j]) ux[j] += share * dx / dist, uy[j] += share * dy / dist, uz[j] += share * dz / dist;
+      }
+    for (size_t i = 0; i < n; ++i) {
+      if (!active[i]) continue;
+      const double r = 0.5 * p.diameter[i];
+      if (p.x[i] < r) ux[i] += a * (r - p.x[i]);
+      if (p.x[i] > width - r) ux[i] -= a * (p.x[i] - (width - r));
+      if (p.z[i] < r) uz[i] += a * (r - p.z[i]);
+      p.x[i] += ux[i], p.z[i] += uz[i];
+      const double y = p.y[i] + uy[i];
+      p.y[i] = y - depth * std::floor(y / depth);
+    }
+  }
+}
+
+/// Largest coordinate difference, y taken periodically, d.
+double largest_difference(const Particles& a, const Particles& b, double depth) {
+  double worst = 0;
+  for (size_t n = 0; n < a.size(); ++n) {
+    double dy = std::abs(a.y[n] - b.y[n]);
+    dy = std::min(dy, depth - dy);
+    worst = std::max({worst, std::abs(a.x[n] - b.x[n]), dy, std::abs(a.z[n] - b.z[n])});
+  }
+  return worst;
+}
+
+/// Moves every particle by a random displacement of length `step` (fixed seed).
+void jiggle(Particles& p, double step, unsigned seed) {
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> g(0, 1);
+  for (size_t n = 0; n < p.size(); ++n) {
+    double v[3] = {g(rng), g(rng), g(rng)};
+    const double len = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+    p.x[n] += step * v[0] / len, p.y[n] += step * v[1] / len, p.z[n] += step * v[2] / len;
+  }
+}
+
+TEST(PairListSkin, RelaxesAsTheBruteForceSweepWhileReusedAndAfterARebuild) {
+  const double W = 16.0, depth = 5.0, skin = 0.3;
+  Particles got = random_set(500, W, depth, 10.0, 11);
+  Particles want = got;
+  const std::vector<std::uint8_t> all(got.size(), 1);
+  RelaxationParams params;
+  params.sweeps = 5;
+  OverlapRelaxation relaxation(box(W, depth), skin);
+
+  // Call 1: the list is built once; the sweeps move particles, some past half the skin.
+  relaxation.relax(got, params);
+  brute_force_sweeps(want, all, W, depth, params.a, params.sweeps);
+  const double first = largest_difference(got, want, depth);
+  const long builds_first = relaxation.pair_list().builds();
+
+  // Call 2: everything moved by 0.1 d (< skin / 2) from where call 1 left it; a
+  // list still valid is reused.
+  jiggle(got, 0.1, 3), jiggle(want, 0.1, 3);
+  relaxation.relax(got, params);
+  brute_force_sweeps(want, all, W, depth, params.a, params.sweeps);
+  const double second = largest_difference(got, want, depth);
+  const long builds_second = relaxation.pair_list().builds();
+
+  // Call 3: moved by 0.4 d (> skin / 2): the list must be rebuilt.
+  jiggle(got, 0.4, 4), jiggle(want, 0.4, 4);
+  relaxation.relax(got, params);
+  brute_force_sweeps(want, all, W, depth, params.a, params.sweeps);
+  const double third = largest_difference(got, want, depth);
+  const long builds_third = relaxation.pair_list().builds();
+  // Nothing moved since: the list is kept.
+  relaxation.measure(got);
+  EXPECT_EQ(relaxation.pair_list().builds(), builds_third);
+
+  std::printf("pair list (skin %.1f d, %zu pairs) vs brute force: %.2e, %.2e, %.2e d; builds %ld, %ld, %ld\n", skin,
+              relaxation.pair_list().pairs(), first, second, third, builds_first, builds_second, builds_third);
+  EXPECT_LT(first, 1e-12);
+  EXPECT_LT(second, 1e-12);
+  EXPECT_LT(third, 1e-12);
+  EXPECT_GT(builds_third, builds_second);  // the big move rebuilt the list
+}
+
+TEST(PairListSkin, MaskedRelaxationReusesTheListAsTheBruteForceSweep) {
+  // Inactive particles push active ones but do not move; the list is reused
+  // across three calls with small moves of the active particles only.
+  const double W = 20.0, depth = 4.0;
+  Particles got = random_set(600, W, depth, 8.0, 7);
+  Particles want = got;
+  std::vector<std::uint8_t> active(got.size());
+  for (size_t n = 0; n < got.size(); ++n) active[n] = got.x[n] < 8.0;
+  RelaxationParams params;
+  params.sweeps = 3;
+  OverlapRelaxation relaxation(box(W, depth), 0.5);
+  for (int call = 0; call < 3; ++call) {
+    relaxation.relax(got, params, active);
+    brute_force_sweeps(want, active, W, depth, params.a, params.sweeps);
+  }
+  const double worst = largest_difference(got, want, depth);
+  std::printf("masked, 3 calls: largest difference %.2e d, %ld builds\n", worst, relaxation.pair_list().builds());
+  EXPECT_LT(worst, 1e-12);
+}
+
+// ---------------------------------------------------------------- cell strain
+
+/// Node field D(x) = f(node position), 3 per node.
+template <class F>
+std::vector<double> node_field(const Grid& g, F&& f) {
+  std::vector<double> d(3 * g.nodes());
+  for (int k = 0; k <= g.nz; ++k)
+    for (int j = 0; j < g.ny; ++j)
+      for (int i = 0; i <= g.nx; ++i) {
+        double v[3];
+        f(g.node_x(i), j * g.hy, g.node_z(k), v);
+        double* out = &d[3 * g.node(i, j, k)];
+        out[0] = v[0], out[1] = v[1], out[2] = v[2];
+      }
+  return d;
+}
+
+TEST(CellStrain, RigidMotionCreatesNoneAndAShearItsFrobeniusNorm) {
+  const Grid g = Grid::for_container(20.0, 5.0, 30.0, 2.5, 1);
+  std::vector<double> strain;
+  // A jet carried 7 d down and 3 d across: no strain, however far.
+  cell_strain(g, node_field(g, [](double, double, double, double* v) { v[0] = 3, v[1] = 0.5, v[2] = -7; }), strain);
+  EXPECT_LT(*std::max_element(strain.begin(), strain.end()), 1e-14);
+  // A small rotation by 0.01 rad about y (G skew): none.
+  cell_strain(g, node_field(g, [](double x, double, double z, double* v) { v[0] = 0.01 * z, v[1] = 0, v[2] = -0.01 * x; }),
+              strain);
+  EXPECT_LT(*std::max_element(strain.begin(), strain.end()), 1e-14);
+  // Simple shear D_x = gamma z: E_xz = gamma / 2, |E| = gamma / sqrt(2) in every cell.
+  const double gamma = 0.04;
+  cell_strain(g, node_field(g, [&](double, double, double z, double* v) { v[0] = gamma * z, v[1] = 0, v[2] = 0; }),
+              strain);
+  for (double e : strain) EXPECT_NEAR(e, gamma / std::sqrt(2.0), 1e-14);
+}
+
+TEST(ActiveSet, RelaxingTheStrainedCellsEqualsRelaxingAllWhenTheRestHadNoOverlap) {
+  // A pile of 40 x 5 x 10 d: a lattice with 0.1 d gaps (no overlap) everywhere,
+  // jittered into overlap only in a sheared band 15 < x < 20. The band's cells
+  // are strained; the active set is the band plus one cell around it.
+  const double W = 40.0, depth = 5.0, spacing = 1.1;
+  const Grid g = Grid::for_container(W, depth, 12.5, 2.5, 1);
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(-1, 1);
+  Particles start;
+  std::int64_t id = 0;
+  for (double z = 0.55; z < 10; z += spacing)
+    for (double y = 0.5; y < depth - 0.5; y += spacing)
+      for (double x = 0.55; x < W - 0.5; x += spacing) {
+        const bool band = x > 15.0 && x < 20.0;
+        const double jx = band ? 0.12 * u(rng) : 0, jz = band ? 0.12 * u(rng) : 0;
+        start.add(x + jx, y, std::max(0.5, z + jz), 1.0, id++);
+      }
+  // Strain: a shear D_z = 0.05 (x - 15) inside the band only.
+  const std::vector<double> displacement = node_field(g, [](double x, double, double, double* v) {
+    v[0] = 0, v[1] = 0, v[2] = x > 15.0 && x < 20.0 ? 0.05 * (x - 15.0) : (x >= 20.0 ? 0.25 : 0.0);
+  });
+  std::vector<double> strain;
+  cell_strain(g, displacement, strain);
+  std::vector<std::uint8_t> cells, active;
+  relaxed_cells(g, strain, 0.01, cells);
+  const size_t n_active = particles_in_cells(g, start, cells, active);
+
+  RelaxationParams params;
+  params.sweeps = 5;
+  OverlapRelaxation full_relaxation(box(W, depth)), active_relaxation(box(W, depth));
+  Particles full = start, partial = start;
+  full_relaxation.relax(full, params);
+  active_relaxation.relax(partial, params, active);
+
+  // The premise: the full relaxation did not move the skipped particles (they had no overlap).
+  size_t skipped_moved = 0;
+  for (size_t n = 0; n < start.size(); ++n)
+    if (!active[n] && (full.x[n] != start.x[n] || full.z[n] != start.z[n] || full.y[n] != start.y[n])) ++skipped_moved;
+  const double worst = largest_difference(full, partial, depth);
+  std::printf("active set: %zu of %zu particles, %zu skipped ones moved by the full relaxation; difference %.2e d\n",
+              n_active, start.size(), skipped_moved, worst);
+  EXPECT_GT(n_active, 0u);
+  EXPECT_LT(n_active, start.size() / 2);
+  EXPECT_EQ(skipped_moved, 0u);
+  EXPECT_LT(worst, 1e-12);
+}
+
+}  // namespace
+}  // namespace granflow
