@@ -74,4 +74,15 @@ void CellList::build(const Particles& p) {
   }
 }
 
+void CellList::flag_bins(const std::vector<std::uint8_t>& slot_flag, std::vector<std::uint8_t>& bin_flag) const {
+  const size_t nbins = bin_start_.size() - 1;
+  bin_flag.assign(nbins, 0);
+  for (size_t b = 0; b < nbins; ++b)
+    for (uint32_t s = bin_start_[b]; s < bin_start_[b + 1]; ++s)
+      if (slot_flag[s]) {
+        bin_flag[b] = 1;
+        break;
+      }
+}
+
 }  // namespace granflow

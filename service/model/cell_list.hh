@@ -45,8 +45,12 @@ class CellList {
   /// overlap = r_i + r_j - distance > -margin, d. slot_* are positions in bin
   /// order (use index(slot) for the particle index); (dx, dy, dz) = x_j - x_i
   /// with dy the minimum image, d; distance = |(dx, dy, dz)|, d.
+  /// With bin_flag (one per bin, flag_bins()), pairs of two unflagged bins are skipped.
   template <class F>
-  void for_each_near_sorted(double margin, F&& f) const;
+  void for_each_near_sorted(double margin, F&& f, const std::uint8_t* bin_flag = nullptr) const;
+
+  /// Flags the bins holding at least one slot with slot_flag set (one per slot).
+  void flag_bins(const std::vector<std::uint8_t>& slot_flag, std::vector<std::uint8_t>& bin_flag) const;
 
   /// Calls f(i, j, dx, dy, dz, distance, overlap > 0) for every pair of touching
   /// spheres, once per pair, with particle indices (into the Particles given to build()).
@@ -88,7 +92,7 @@ class CellList {
 };
 
 template <class F>
-void CellList::for_each_near_sorted(double margin, F&& f) const {
+void CellList::for_each_near_sorted(double margin, F&& f, const std::uint8_t* bin_flag) const {
   const double half_depth = 0.5 * depth_;
   // Half stencil: the bin itself (pairs a < b) and the 13 neighbours that come
   // after it in (z, y, x) order, so each pair of bins is visited once. With a
@@ -129,7 +133,9 @@ void CellList::for_each_near_sorted(double margin, F&& f) const {
         const size_t home = bin_of(ix, iy, iz);
         const uint32_t a0 = bin_start_[home], a1 = bin_start_[home + 1];
         if (a0 == a1) continue;
-        for (uint32_t a = a0; a < a1; ++a) test_range(a, a + 1, a1);
+        const bool home_flagged = !bin_flag || bin_flag[home];
+        if (home_flagged)
+          for (uint32_t a = a0; a < a1; ++a) test_range(a, a + 1, a1);
         for (int s = 0; s < n_stencil; ++s) {
           const int jx = ix + stencil[s].dx, jz = iz + stencil[s].dz;
           if (jx < 0 || jx >= nbx_ || jz >= nbz_) continue;
@@ -137,7 +143,7 @@ void CellList::for_each_near_sorted(double margin, F&& f) const {
           jy = jy < 0 ? jy + nby_ : (jy >= nby_ ? jy - nby_ : jy);
           const size_t other = bin_of(jx, jy, jz);
           const uint32_t b0 = bin_start_[other], b1 = bin_start_[other + 1];
-          if (b0 == b1) continue;
+          if (b0 == b1 || (!home_flagged && !bin_flag[other])) continue;
           for (uint32_t a = a0; a < a1; ++a) test_range(a, b0, b1);
         }
       }

@@ -72,14 +72,14 @@ void OverlapRelaxation::load(const Particles& p, std::span<const std::uint8_t> a
       slot_active_[s] = active.empty() ? 1 : (active[i] != 0);
     }
   };
-  if (!pairs_.matches(p)) {
-    pairs_.build(p);
+  if (!pairs_.matches(p, active)) {
+    pairs_.build(p, active);
     gather();
     return;
   }
   gather();
   if (pairs_.moved_beyond_half_skin(x_.data(), y_.data(), z_.data())) {
-    pairs_.build(p);
+    pairs_.build(p, active);
     gather();
   }
 }

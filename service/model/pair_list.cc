@@ -10,13 +10,22 @@ PairList::PairList(double width, double depth, double skin) : skin_(skin), cells
   VERIFY(skin >= 0, "pair list skin must not be negative");
 }
 
-void PairList::build(const Particles& p) {
+void PairList::build(const Particles& p, std::span<const std::uint8_t> listed) {
+  VERIFY(listed.empty() || listed.size() == p.size(), "listed mask needs one flag per particle");
   cells_.build(p);
   const size_t n = cells_.size();
+  all_listed_ = listed.empty();
+  listed_.resize(n);
+  for (size_t s = 0; s < n; ++s) listed_[s] = all_listed_ ? 1 : (listed[cells_.index(s)] != 0);
+  if (!all_listed_) cells_.flag_bins(listed_, bin_flag_);
   half_i_.clear(), half_j_.clear();
-  cells_.for_each_near_sorted(skin_, [&](uint32_t a, uint32_t b, double, double, double, double, double) {
-    half_i_.push_back(a), half_j_.push_back(b);
-  });
+  const std::uint8_t* keep = listed_.data();
+  cells_.for_each_near_sorted(
+      skin_,
+      [&](uint32_t a, uint32_t b, double, double, double, double, double) {
+        if (keep[a] | keep[b]) half_i_.push_back(a), half_j_.push_back(b);
+      },
+      all_listed_ ? nullptr : bin_flag_.data());
   // Full CSR rows, each sorted by particle index without comparisons: count,
   // prefix sum, then fill by taking the particles in index order and appending
   // each to the rows of its partners (the half list gives both directions).
@@ -41,10 +50,14 @@ void PairList::build(const Particles& p) {
   ++builds_;
 }
 
-bool PairList::matches(const Particles& p) const {
+bool PairList::matches(const Particles& p, std::span<const std::uint8_t> listed) const {
   if (p.size() != ref_id_.size() || builds_ == 0) return false;
-  for (size_t s = 0; s < ref_id_.size(); ++s)
-    if (p.id[cells_.index(s)] != ref_id_[s]) return false;
+  if (listed.empty() && !all_listed_) return false;
+  for (size_t s = 0; s < ref_id_.size(); ++s) {
+    const size_t i = cells_.index(s);
+    if (p.id[i] != ref_id_[s]) return false;
+    if (!listed.empty() && listed[i] && !listed_[s]) return false;
+  }
   return true;
 }
 

@@ -9,8 +9,10 @@
 // were closer than r_i + r_j + skin at the build, so every touching pair is in
 // the list: it serves every sweep of a relaxation and the discrete steps after
 // it until some particle has moved half the skin (the LAMMPS / HOOMD rule,
-// moved_beyond_half_skin()). A list built for other particles (count or ids
-// differ: removed, recycled) is rebuilt (matches()).
+// moved_beyond_half_skin()). Only pairs with at least one listed particle are
+// kept (build()'s mask: the particles being relaxed); a list built for other
+// particles (count or ids differ: removed, recycled) or for fewer listed ones
+// is rebuilt (matches()).
 //
 // Storage: slots in cell order (the cell list's bin order, so a slot's
 // neighbours are close in memory); the neighbours of slot s are
@@ -25,6 +27,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include "cell_list.hh"
@@ -37,11 +40,14 @@ class PairList {
   /// Container cross-section (width x, periodic depth y), d, and the skin, d (>= 0).
   PairList(double width, double depth, double skin);
 
-  /// Lists the pairs of p within contact distance + skin; p's positions become the reference.
-  void build(const Particles& p);
+  /// Lists the pairs of p within contact distance + skin of which at least one
+  /// particle is listed (listed: empty = all, else one flag per particle); p's
+  /// positions become the reference.
+  void build(const Particles& p, std::span<const std::uint8_t> listed = {});
 
-  /// The list was built for these particles: same count, same id in every slot.
-  bool matches(const Particles& p) const;
+  /// The list was built for these particles (same count, same id in every
+  /// slot) and every particle flagged in `listed` (empty: all) was listed.
+  bool matches(const Particles& p, std::span<const std::uint8_t> listed = {}) const;
   /// Some slot's position (slot arrays x, y, z, y minimum image) is more than
   /// skin / 2 from its reference: the list may miss a touching pair.
   bool moved_beyond_half_skin(const double* x, const double* y, const double* z) const;
@@ -67,6 +73,9 @@ class PairList {
   std::vector<std::uint32_t> cursor_;           ///< scratch of build(): next free entry per row
   std::vector<std::uint32_t> unsorted_;         ///< scratch of build(): the rows before sorting
   std::vector<std::int64_t> ref_id_;      ///< id per slot at the build
+  std::vector<std::uint8_t> listed_;      ///< per slot: its pairs are listed
+  std::vector<std::uint8_t> bin_flag_;    ///< scratch of build(): bins holding a listed slot
+  bool all_listed_ = false;               ///< the last build listed every particle
   long builds_ = 0;
 };
 
