@@ -126,16 +126,17 @@ OverlapMeasure OverlapRelaxation::pass(double a) {
       const double dist = std::sqrt(d2), ov = reach - dist;
       if (!act[j] || j > s) record(ov);  // each pair once
       if (!move) continue;
-      // Normal n = (x_j - x_i) / |x_j - x_i|; coincident centres: along z, the
-      // lower particle index pushed down (the pair's two pushes stay opposite).
-      double nx = 0, ny = 0, nz = pairs_.index(s) < pairs_.index(j) ? 1.0 : -1.0;
-      if (dist > 0) {
-        const double inv = 1 / dist;
-        nx = dx * inv, ny = dy * inv, nz = dz * inv;
-      }
       // Shared a z / 2 each; against an inactive particle the active one takes all of a z.
       const double share = act[j] ? 0.5 * a * ov : a * ov;
-      ux -= share * nx, uy -= share * ny, uz -= share * nz;
+      if (dist > 0) {
+        // Along n = (x_j - x_i) / |x_j - x_i|.
+        const double w = share / dist;
+        ux -= w * dx, uy -= w * dy, uz -= w * dz;
+      } else {
+        // Coincident centres: along z, the lower particle index pushed down
+        // (the pair's two pushes stay opposite).
+        uz -= pairs_.index(s) < pairs_.index(j) ? share : -share;
+      }
     }
     wall_contacts(xi, zi, ri, [&](double ov, double nx, double nz) {
       record(ov);
