@@ -18,31 +18,15 @@
 
 #include "model/cell_list.hh"
 #include "model/overlap_relaxation.hh"
+#include "particle_sets.hh"
 
 namespace granflow {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-WallGeometry box(double width, double depth) {
-  WallGeometry w;
-  w.width = width;
-  w.depth = depth;
-  return w;
-}
-
-/// n spheres of diameter 0.9..1.1 at uniformly random centres in
-/// [r, width - r] x [0, depth) x [r, height - r] (fixed seed): heavily overlapping.
-Particles random_set(size_t n, double width, double depth, double height, unsigned seed) {
-  std::mt19937_64 rng(seed);
-  std::uniform_real_distribution<double> u(0, 1);
-  Particles p;
-  for (size_t i = 0; i < n; ++i) {
-    const double d = 0.9 + 0.2 * u(rng), r = d / 2;
-    p.add(r + (width - d) * u(rng), depth * u(rng), r + (height - d) * u(rng), d, std::int64_t(i));
-  }
-  return p;
-}
+using test::box;
+using test::random_set;
 
 // ---------------------------------------------------------------- cell list
 
@@ -334,31 +318,7 @@ TEST(OverlapRelaxationMask, MaskedSweepsMatchABruteForceJacobi) {
 
   Particles want = start;
   const size_t N = want.size();
-  for (int sweep = 0; sweep < params.sweeps; ++sweep) {
-    std::vector<double> ux(N, 0), uy(N, 0), uz(N, 0);
-    for (size_t i = 0; i < N; ++i)
-      for (size_t j = i + 1; j < N; ++j) {
-        if (!active[i] && !active[j]) continue;
-        const double dx = want.x[j] - want.x[i], dz = want.z[j] - want.z[i];
-        double dy = want.y[j] - want.y[i];
-        dy -= depth * std::round(dy / depth);
-        const double dist = std::sqrt(dx * dx + dy * dy + dz * dz);
-        const double z = 0.5 * (want.diameter[i] + want.diameter[j]) - dist;
-        if (z <= 0) continue;
-        const double share = (active[i] && active[j] ? 0.5 : 1.0) * params.a * z;
-        if (active[i]) ux[i] -= share * dx / dist, uy[i] -= share * dy / dist, uz[i] -= share * dz / dist;
-        if (active[j]) ux[j] += share * dx / dist, uy[j] += share * dy / dist, uz[j] += share * dz / dist;
-      }
-    for (size_t i = 0; i < N; ++i) {
-      if (!active[i]) continue;
-      const double r = 0.5 * want.diameter[i];
-      if (want.x[i] < r) ux[i] += params.a * (r - want.x[i]);
-      if (want.x[i] > W - r) ux[i] -= params.a * (want.x[i] - (W - r));
-      if (want.z[i] < r) uz[i] += params.a * (r - want.z[i]);
-      want.x[i] += ux[i], want.z[i] += uz[i];
-      want.y[i] = want.y[i] + uy[i] - depth * std::floor((want.y[i] + uy[i]) / depth);
-    }
-  }
+  test::brute_force_sweeps(want, active, W, depth, params.a, params.sweeps);
   double worst = 0;
   for (size_t n = 0; n < N; ++n) {
     if (!active[n]) {
