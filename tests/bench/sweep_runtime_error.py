@@ -48,7 +48,7 @@ ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)
 LAMMPS_DIR = os.path.join(ROOT, "tests", "bench", "lammps")
 
 METRICS = ["velocity_material", "velocity_flowing", "phi", "stress", "stress_xx", "stress_zz", "stress_xz"]
-PARAMS = ["h", "cfl", "discrete_mode", "max_displacement", "fixed_interval", "max_interval", "stiffness_scale",
+PARAMS = ["h", "cfl", "discrete_mode", "max_displacement", "max_strain_overlap", "fixed_interval", "max_interval", "stiffness_scale",
           "bulk_modulus", "shear_modulus", "hourglass"]
 COLUMNS = (["name", "group"] + PARAMS +
            ["status", "sim_time", "dt", "dt_mean", "continuum_steps", "discrete_steps", "wall_seconds", "cpu_seconds",
@@ -111,7 +111,7 @@ def build_sweep(sc, dt_study=False):
     cfl0 = sc["numerics"]["cfl"]
     z = sc["numerics"]["elastic_damping"]
     cfl_limit = math.sqrt(1 + z * z) - z  # predicted stability limit of the damped scheme (docs/model.md)
-    disp0 = sc["discrete"]["max_displacement"]
+    strain0 = sc["discrete"]["max_strain_overlap"]
     K0, G0 = sc["material"]["bulk_modulus"], sc["material"]["shear_modulus"]
 
     def r3(x):
@@ -125,12 +125,14 @@ def build_sweep(sc, dt_study=False):
     for c in cfls:
         runs.append((f"cfl={c:g}", "cfl", {"numerics.cfl": c}))
     for f in (0.5, 2.0):
-        d = r3(min(2.0, f * disp0))
-        runs.append((f"max_displacement={d:g}", "discrete", {"discrete.max_displacement": d}))
+        e = r3(min(1.0, f * strain0))
+        runs.append((f"max_strain_overlap={e:g}", "discrete", {"discrete.max_strain_overlap": e}))
     for n in (2, 8, 32):
         runs.append((f"fixed_interval={n}", "discrete", {"discrete.fixed_interval": n}))
-    # A fixed interval in tau: the adaptive trigger off (the largest max_displacement) and max_interval short.
-    runs.append(("max_interval=0.2", "discrete", {"discrete.max_displacement": 2.0, "discrete.max_interval": 0.2}))
+    # A fixed interval in tau: the adaptive triggers off (no strain trigger, the largest max_displacement)
+    # and max_interval short.
+    off = {"discrete.max_strain_overlap": 0, "discrete.max_displacement": 2.0}
+    runs.append(("max_interval=0.2", "discrete", {**off, "discrete.max_interval": 0.2}))
     for s in (0.25, 4.0):
         runs.append((f"stiffness x{s:g}", "stiffness",
                      {"material.bulk_modulus": r3(s * K0), "material.shear_modulus": r3(s * G0), "_scale": s}))
@@ -140,8 +142,8 @@ def build_sweep(sc, dt_study=False):
     runs.append((f"h={2 * h0:g} stiffness x0.25", "combined",
                  {"grid.h": 2 * h0, "material.bulk_modulus": r3(0.25 * K0),
                   "material.shear_modulus": r3(0.25 * G0), "_scale": 0.25}))
-    runs.append((f"h={2 * h0:g} max_displacement={r3(2 * disp0):g}", "combined",
-                 {"grid.h": 2 * h0, "discrete.max_displacement": r3(min(2.0, 2 * disp0))}))
+    runs.append((f"h={2 * h0:g} max_strain_overlap={r3(2 * strain0):g}", "combined",
+                 {"grid.h": 2 * h0, "discrete.max_strain_overlap": r3(min(1.0, 2 * strain0))}))
     runs.append((f"h={h0:g} stiffness x0.25 cfl={c_hi:g}", "combined",
                  {"numerics.cfl": c_hi, "material.bulk_modulus": r3(0.25 * K0),
                   "material.shear_modulus": r3(0.25 * G0), "_scale": 0.25}))
@@ -152,14 +154,14 @@ def build_sweep(sc, dt_study=False):
     runs.append((f"h={h0 / 2:g} stiffness x0.25", "combined",
                  {"grid.h": h0 / 2, "material.bulk_modulus": r3(0.25 * K0),
                   "material.shear_modulus": r3(0.25 * G0), "_scale": 0.25}))
-    runs.append((f"h={h0 / 2:g} max_displacement={r3(0.5 * disp0):g}", "combined",
-                 {"grid.h": h0 / 2, "discrete.max_displacement": r3(0.5 * disp0)}))
+    runs.append((f"h={h0 / 2:g} max_strain_overlap={r3(0.5 * strain0):g}", "combined",
+                 {"grid.h": h0 / 2, "discrete.max_strain_overlap": r3(0.5 * strain0)}))
     # The cheap accurate corner: a small time step (cfl or stiffness) with a long discrete interval.
     runs.append((f"cfl={c_lo:g} max_interval=0.2", "combined",
-                 {"numerics.cfl": c_lo, "discrete.max_displacement": 2.0, "discrete.max_interval": 0.2}))
+                 {"numerics.cfl": c_lo, **off, "discrete.max_interval": 0.2}))
     runs.append(("stiffness x4 max_interval=0.2", "combined",
                  {"material.bulk_modulus": r3(4 * K0), "material.shear_modulus": r3(4 * G0), "_scale": 4.0,
-                  "discrete.max_displacement": 2.0, "discrete.max_interval": 0.2}))
+                  **off, "discrete.max_interval": 0.2}))
     runs.append((f"stiffness x4 cfl={c_lo:g}", "combined",
                  {"material.bulk_modulus": r3(4 * K0), "material.shear_modulus": r3(4 * G0), "_scale": 4.0,
                   "numerics.cfl": c_lo}))
@@ -180,8 +182,10 @@ def params_of(sc, overrides, K0):
     fixed = d["fixed_interval"]
     return {
         "h": sc["grid"]["h"], "cfl": sc["numerics"]["cfl"],
-        "discrete_mode": "fixed" if fixed > 0 else ("max_interval" if d["max_displacement"] >= 2.0 else "adaptive"),
-        "max_displacement": d["max_displacement"], "fixed_interval": fixed, "max_interval": d["max_interval"],
+        "discrete_mode": "fixed" if fixed > 0 else
+        ("max_interval" if d["max_displacement"] >= 2.0 and d["max_strain_overlap"] == 0 else "adaptive"),
+        "max_displacement": d["max_displacement"], "max_strain_overlap": d["max_strain_overlap"],
+        "fixed_interval": fixed, "max_interval": d["max_interval"],
         "stiffness_scale": overrides.get("_scale", round(sc["material"]["bulk_modulus"] / K0, 6)),
         "bulk_modulus": sc["material"]["bulk_modulus"], "shear_modulus": sc["material"]["shear_modulus"],
         "hourglass": sc["numerics"]["hourglass"],
@@ -285,6 +289,7 @@ def pareto_markdown(front, xkey):
         mode = r["discrete_mode"]
         interval = (f"fixed {int(r['fixed_interval'])} steps" if mode == "fixed" else
                     f"every {r['max_interval']:g} tau" if mode == "max_interval" else
+                    f"adaptive {r['max_strain_overlap']:g} d overlap" if r.get("max_strain_overlap") else
                     f"adaptive {r['max_displacement']:g} d")
         de = r.get("discharge_error")
         lines.append(f"| {r['name']} | {r['h']:g} | {r['cfl']:g} | {r['dt_mean']:.4f} | {interval} | x{r['stiffness_scale']:g} | "
@@ -488,7 +493,8 @@ def main():
             runs = [r for r in runs if any(r[0] == w if w in names else w in r[0] for w in wanted)]
         log(f"scene {args.scene} at commit {commit}: defaults h {sc['grid']['h']:g} d, cfl {sc['numerics']['cfl']:g} "
             f"(predicted limit {cfl_limit:.3f}), K {sc['material']['bulk_modulus']:g}, "
-            f"G {sc['material']['shear_modulus']:g}, discrete max_displacement "
+            f"G {sc['material']['shear_modulus']:g}, discrete max_strain_overlap "
+            f"{sc['discrete']['max_strain_overlap']:g} d, max_displacement "
             f"{sc['discrete']['max_displacement']:g} d, fixed_interval {sc['discrete']['fixed_interval']}; "
             f"{len(runs)} runs of {args.duration:g} tau")
         if args.list:

@@ -48,12 +48,14 @@ inline void expect_same_scene(const Scene& a, const Scene& b) {
   EXPECT_EQ(a.numerics.check_dt_limit, b.numerics.check_dt_limit);
   EXPECT_EQ(a.numerics.elastic_damping, b.numerics.elastic_damping);
   EXPECT_EQ(a.discrete.enabled, b.discrete.enabled);
+  EXPECT_EQ(a.discrete.max_strain_overlap, b.discrete.max_strain_overlap);
   EXPECT_EQ(a.discrete.max_displacement, b.discrete.max_displacement);
   EXPECT_EQ(a.discrete.fixed_interval, b.discrete.fixed_interval);
   EXPECT_EQ(a.discrete.max_interval, b.discrete.max_interval);
   EXPECT_EQ(a.discrete.relaxation, b.discrete.relaxation);
   EXPECT_EQ(a.discrete.sweeps, b.discrete.sweeps);
   EXPECT_EQ(a.discrete.skip_rest, b.discrete.skip_rest);
+  EXPECT_EQ(a.discrete.relax_strain_overlap, b.discrete.relax_strain_overlap);
   EXPECT_EQ(a.discrete.rest_speed, b.discrete.rest_speed);
   EXPECT_EQ(a.discrete.recycle, b.discrete.recycle);
   EXPECT_EQ(a.discrete.recycle_seed, b.discrete.recycle_seed);

@@ -29,7 +29,7 @@ Scene unusual_scene() {
   s.walls = {0.35, 0.0};
   s.numerics = {0.3, 1.0e-3, false, 5, 0.1, 3.3e-7, 12345, 0.8, 0.45};
   s.packing = {"/data/packings/silo.dump", 42, 0.95, 1.05, 0.3, 2.5, false};
-  s.discrete = {false, 0.35, 7, 2.5, 0.7, 9, false, 2e-3, true, 42, 0.25};
+  s.discrete = {false, 0.07, 0.35, 7, 2.5, 0.7, 9, false, 0.02, 2e-3, true, 42, 0.25};
   s.physics = {0.98};
   return s;
 }
