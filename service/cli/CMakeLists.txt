@@ -5,6 +5,7 @@ add_library(granflow_cli STATIC
   progress.cc
   summary_json.cc
   run_model.cc
+  threads_option.cc
   checkpoints.cc
   boundary_schedule.cc
   run_command.cc

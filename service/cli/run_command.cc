@@ -16,6 +16,7 @@
 #include "cli/logging.hh"
 #include "cli/progress.hh"
 #include "cli/summary_json.hh"
+#include "cli/threads_option.hh"
 #include "io/scene_file.hh"
 #include "io/session_writer.hh"
 #include "io/xdmf_sidecar.hh"
@@ -86,6 +87,7 @@ void run_model(const RunOptions& o, const Scene& scene, RunSummary& summary, std
     log->info("initial equilibrium: {} relaxation steps, bulk residual {:.3g} ({}), {:.3g} s", relax.steps,
               relax.residual, relax.converged ? "converged" : "NOT converged", relax_clock.seconds());
   }
+  model->set_threads(o.threads);
   const ContinuumSolver& solver = model->continuum();
   const Grid& g = solver.grid();
   const double start = model->time();  // 0, or the restored checkpoint's time
@@ -224,6 +226,7 @@ CLI::App* add_run_command(CLI::App& app, RunOptions& o) {
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
   cmd->add_option("--summary-json", o.summary_json, "Write a JSON summary of the run here")->type_name("FILE");
+  add_threads_option(*cmd, o.threads);
   cmd->add_flag("-q,--quiet", o.quiet, "No progress output (and log level warn unless --log-level is given)");
   cmd->add_option("--log-level", o.log_level, "Log level of all subsystems (cli, io, model)")
       ->capture_default_str()

@@ -34,6 +34,7 @@ struct RunOptions {
   bool quiet = false;              ///< no progress output; log level warn unless --log-level
   std::string log_level = "info";  ///< spdlog level name
   bool log_level_given = false;    ///< --log-level was on the command line
+  int threads = 1;                 ///< worker threads of the model (--threads; default all cores)
 };
 
 /// The run was stopped by a signal (SIGINT, SIGTERM); exit 128 + signal.

@@ -67,6 +67,11 @@ void RunModel::step() {
 }
 
 ContinuumSolver& RunModel::solver() { return coupled_ ? coupled_->continuum() : *continuum_; }
+
+void RunModel::set_threads(int threads) {
+  if (coupled_) coupled_->set_threads(threads);
+}
+
 void RunModel::set_orifice_open(bool open) { solver().set_orifice_open(open); }
 void RunModel::set_orifice_width(double width) { solver().set_orifice_width(width); }
 void RunModel::set_push_speed(double speed) { solver().set_push_speed(speed); }

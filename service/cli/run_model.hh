@@ -46,6 +46,9 @@ class RunModel {
   /// Throws DataError when it does not fit (grid sizes, coupled or not).
   void restore(const ModelState& state);
 
+  /// Threads of the model's loops (>= 1); the results have the same bits for any count.
+  void set_threads(int threads);
+
   // --- boundary commands (take effect at the next step) ---
   void set_orifice_open(bool open);
   void set_orifice_width(double width);  ///< d; > 0

@@ -95,6 +95,7 @@ void Daemon::build_model(std::unique_ptr<RunModel> restored) {
     log->info("initial equilibrium: {} relaxation steps, residual {:.3g}, model ready in {:.3g} s", relax.steps,
               relax.residual, std::chrono::duration<double>(Clock::now() - start).count());
   }
+  model_->set_threads(options_.threads);
   // Checkpoints count from the model's start (0 after a reset, or the checkpoint's time).
   if (options_.checkpoint_every > 0)
     checkpoints_ = std::make_unique<Checkpointer>(options_.checkpoint_every, options_.checkpoint_dir,

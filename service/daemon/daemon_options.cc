@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 
 #include "cli/logging.hh"
+#include "cli/threads_option.hh"
 #include "model/errors.hh"
 
 namespace granflow {
@@ -32,6 +33,7 @@ void add_daemon_options(CLI::App& app, DaemonOptions& o) {
   app.add_option("--unit", o.unit, "Name of this silo in the topic names rt/granflow/<unit>/...")
       ->capture_default_str();
   app.add_option("--domain", o.domain, "DDS domain id (0..232)")->capture_default_str();
+  add_threads_option(app, o.threads);
   app.add_option("--pace", o.pace,
                  "realtime (1 tau = sqrt(D / 9.81) s), max (as fast as possible) or a factor of real time")
       ->capture_default_str()

@@ -17,6 +17,7 @@ struct DaemonOptions {
   std::vector<std::string> sets;    ///< --set SECTION.KEY=VALUE overrides
   std::string unit = "silo";        ///< the silo's name in the topic names
   int domain = 0;                   ///< DDS domain id
+  int threads = 1;                  ///< worker threads of the model (--threads; default all cores)
   std::string pace = "realtime";    ///< realtime | max | FACTOR
   double bead_diameter = 1e-3;      ///< m: maps tau to seconds, tau = sqrt(D / 9.81) s
   double fields_hz = 10;            ///< FieldFrames per wall second (while a reader is matched)

@@ -95,6 +95,12 @@ void CoupledModel::step(double until) {
   if (due) discrete_step();
 }
 
+void CoupledModel::set_threads(int threads) {
+  if (threads < 1) throw ConfigError("the thread count must be at least 1");
+  pool_ = threads > 1 ? std::make_unique<WorkerPool>(threads) : nullptr;
+  relaxation_.set_pool(pool_.get());
+}
+
 void CoupledModel::advance_to(double t) {
   const double tolerance = 1e-12 * std::max(1.0, std::abs(t));
   while (continuum_.time() < t - tolerance) step(t);

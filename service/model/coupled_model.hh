@@ -16,6 +16,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <utility>
 #include <vector>
 
@@ -25,6 +26,7 @@
 #include "model_state.hh"
 #include "overlap_relaxation.hh"
 #include "particles.hh"
+#include "worker_pool.hh"
 
 namespace granflow {
 
@@ -45,6 +47,8 @@ class CoupledModel {
   void advance_to(double t);
   /// A discrete step now, whatever the interval.
   void discrete_step();
+  /// Threads of the relaxation (>= 1; 1 by default); the results do not depend on it.
+  void set_threads(int threads);
 
   // --- boundary commands ---
   void set_orifice_open(bool open) { continuum_.set_orifice_open(open); }
@@ -95,6 +99,7 @@ class CoupledModel {
   ContinuumSolver continuum_;
   Particles particles_;
   OverlapRelaxation relaxation_;
+  std::unique_ptr<WorkerPool> pool_;   ///< the relaxation's threads (null: the caller's only)
   PhaseTimings timings_;
   int phase_advect_, phase_relax_, phase_deposit_;
 

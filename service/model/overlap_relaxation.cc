@@ -92,10 +92,31 @@ void OverlapRelaxation::store(Particles& p) const {
   }
 }
 
+void OverlapRelaxation::for_slot_blocks(const std::function<void(size_t, size_t)>& task) {
+  const size_t n = x_.size(), blocks = (n + kBlockSlots - 1) / kBlockSlots;
+  const std::function<void(size_t)> block = [&](size_t b) { task(b * kBlockSlots, std::min(n, (b + 1) * kBlockSlots)); };
+  if (pool_) pool_->for_blocks(blocks, block);
+  else
+    for (size_t b = 0; b < blocks; ++b) block(b);
+}
+
 OverlapMeasure OverlapRelaxation::pass(double a) {
   const size_t n = x_.size();
+  if (a > 0) disp_x_.resize(n), disp_y_.resize(n), disp_z_.resize(n);
+  block_measure_.assign((n + kBlockSlots - 1) / kBlockSlots, OverlapMeasure{});
+  for_slot_blocks([&](size_t first, size_t) { block_measure_[first / kBlockSlots] = pass_block(first / kBlockSlots, a); });
+  OverlapMeasure m;  // in block order: the same bits for any thread count
+  for (const OverlapMeasure& b : block_measure_) {
+    m.contacts += b.contacts;
+    m.badness += b.badness;
+    m.max_overlap = std::max(m.max_overlap, b.max_overlap);
+  }
+  return m;
+}
+
+OverlapMeasure OverlapRelaxation::pass_block(size_t block, double a) {
+  const size_t first = block * kBlockSlots, stop = std::min(x_.size(), first + kBlockSlots);
   const bool move = a > 0;
-  if (move) disp_x_.resize(n), disp_y_.resize(n), disp_z_.resize(n);
   const double* __restrict x = x_.data();
   const double* __restrict y = y_.data();
   const double* __restrict z = z_.data();
@@ -112,7 +133,7 @@ OverlapMeasure OverlapRelaxation::pass(double a) {
     m.max_overlap = std::max(m.max_overlap, ov);
   };
 
-  for (size_t s = 0; s < n; ++s) {
+  for (size_t s = first; s < stop; ++s) {
     if (!act[s]) continue;
     const double xi = x[s], yi = y[s], zi = z[s], ri = r[s];
     double ux = 0, uy = 0, uz = 0;  // this particle's push, gathered over its row
@@ -173,13 +194,15 @@ RelaxationReport OverlapRelaxation::relax(Particles& p, const RelaxationParams& 
       break;
     }
     // Jacobi: every displacement of the sweep applied together.
-    for (size_t s = 0, n = x_.size(); s < n; ++s) {
-      if (!slot_active_[s]) continue;
-      x_[s] += disp_x_[s];
-      z_[s] += disp_z_[s];
-      const double yn = y_[s] + disp_y_[s];
-      y_[s] = yn - depth * std::floor(yn / depth);
-    }
+    for_slot_blocks([&](size_t first, size_t end) {
+      for (size_t s = first; s < end; ++s) {
+        if (!slot_active_[s]) continue;
+        x_[s] += disp_x_[s];
+        z_[s] += disp_z_[s];
+        const double yn = y_[s] + disp_y_[s];
+        y_[s] = yn - depth * std::floor(yn / depth);
+      }
+    });
     ++report.sweeps;
   }
   store(p);

@@ -33,6 +33,7 @@
 
 #include "pair_list.hh"
 #include "particles.hh"
+#include "worker_pool.hh"
 
 namespace granflow {
 
@@ -92,6 +93,11 @@ class OverlapRelaxation {
   /// Measures the overlaps of p (same counting as relax()) without moving it.
   OverlapMeasure measure(const Particles& p, std::span<const std::uint8_t> active = {});
 
+  /// Runs the sweeps on `pool` (null: the calling thread), by blocks of slots
+  /// fixed by the particle count, so the result has the same bits for any
+  /// thread count.
+  void set_pool(WorkerPool* pool) { pool_ = pool; }
+
   /// The pair list (its build count tells how often it was rebuilt).
   const PairList& pair_list() const { return pairs_; }
 
@@ -102,8 +108,14 @@ class OverlapRelaxation {
   /// Writes the active slots' positions back to p.
   void store(Particles& p) const;
   /// One pass at the slot positions: measures overlaps and, when a > 0,
-  /// gathers each active slot's Jacobi displacement into disp_*.
+  /// gathers each active slot's Jacobi displacement into disp_*; block by
+  /// block (kBlockSlots slots each), the measures added in block order.
   OverlapMeasure pass(double a);
+  /// pass() for the slots of block b.
+  OverlapMeasure pass_block(size_t b, double a);
+  /// Calls task(first_slot, end_slot) for every block, on the pool.
+  void for_slot_blocks(const std::function<void(size_t, size_t)>& task);
+  static constexpr size_t kBlockSlots = 512;
   /// Calls push(z, nx, nz) for each wall a particle at (x, z) of radius r
   /// overlaps: overlap z > 0, d, and the unit normal (nx, nz) pointing away
   /// from the wall into the container (the direction it pushes).
@@ -115,6 +127,8 @@ class OverlapRelaxation {
   std::vector<double> x_, y_, z_, r_;             ///< positions and radii per slot (cell order), d
   std::vector<double> disp_x_, disp_y_, disp_z_;  ///< displacement of the sweep per slot, d
   std::vector<std::uint8_t> slot_active_;         ///< active flag per slot
+  std::vector<OverlapMeasure> block_measure_;     ///< per block of slots, of the last pass
+  WorkerPool* pool_ = nullptr;                    ///< not owned; null: serial
 };
 
 }  // namespace granflow

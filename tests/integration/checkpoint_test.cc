@@ -244,6 +244,31 @@ void rewrite_scene(const std::string& from, const std::string& to, const std::st
   g.createAttribute("toml", type, H5::DataSpace(H5S_SCALAR)).write(type, scene);
 }
 
+TEST(Threads, OneAndTwoThreadsGiveTheSameBits) {
+  // The same scheduled run (plate, recycling) with 1 and 2 worker threads: the
+  // final checkpoints (every field, particle and counter) and the session
+  // frames are equal byte for byte.
+  test::TempDir tmp;
+  const std::string one = tmp.file("one"), two = tmp.file("two");
+  auto r = run_scene({kScene, "--threads", "1", "--checkpoint-every", "100", "--checkpoint-dir", one, "--out",
+                      tmp.file("one.h5")});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  r = run_scene({kScene, "--threads", "2", "--checkpoint-every", "100", "--checkpoint-dir", two, "--out",
+                 tmp.file("two.h5")});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto c1 = checkpoints_in(one), c2 = checkpoints_in(two);
+  ASSERT_EQ(c1.size(), 1u);
+  ASSERT_EQ(c2.size(), 1u);
+  expect_same_bits(c1[0], c2[0]);
+  const auto s1 = test::h5_contents(tmp.file("one.h5"), {"created"}), s2 = test::h5_contents(tmp.file("two.h5"), {"created"});
+  ASSERT_GT(s1.size(), 5u);
+  for (const auto& [name, bytes] : s1) {
+    auto it = s2.find(name);
+    ASSERT_NE(it, s2.end()) << name;
+    EXPECT_TRUE(it->second == bytes) << name << " differs";
+  }
+}
+
 TEST(Checkpoint, BadCheckpointsExit65WithAClearMessage) {
   test::TempDir tmp;
   const std::string dir = tmp.file("ckpt");

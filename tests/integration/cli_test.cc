@@ -46,6 +46,10 @@ TEST(Cli, UsageErrorsExit64) {
       {"run", kColumn, "--frame-every", "0"},        // no frames
       {"run", kColumn, "--log-level", "loud"},       // unknown level
       {"run", "/nonexistent/scene.toml"},            // no such scene file
+      {"run", kColumn, "--threads", "0"},            // no thread
+      {"run", kColumn, "--threads", "-1"},
+      {"run", kColumn, "--threads", "1e9"},
+      {"run", kColumn, "--threads", "many"},
   };
   for (const auto& args : bad) {
     const auto r = granflow(args);
@@ -53,6 +57,7 @@ TEST(Cli, UsageErrorsExit64) {
     for (const auto& a : args) cmd += a + " ";
     EXPECT_EQ(r.exit_code, 64) << cmd << "\n" << r.err;
     EXPECT_FALSE(r.err.empty()) << cmd;
+    if (cmd.find("--threads") != std::string::npos) EXPECT_NE(r.err.find("--threads"), std::string::npos) << r.err;
   }
 }
 
@@ -89,7 +94,8 @@ INSTANTIATE_TEST_SUITE_P(
     [](const auto& info) { return std::string(info.param.label); });
 
 TEST(Cli, BadSetExits78) {
-  for (const char* set : {"grid.h=-1", "nosuch.key=1", "grid.h=abc", "orifice.width=200"}) {
+  for (const char* set : {"grid.h=-1", "nosuch.key=1", "grid.h=abc", "orifice.width=200",
+                          "discrete.max_strain_overlap=-0.1", "discrete.relax_strain_overlap=2"}) {
     const auto r = granflow({"run", kColumn, "--duration", "0.1", "--set", set});
     EXPECT_EQ(r.exit_code, 78) << set << "\n" << r.err;
     const std::string key = std::string(set).substr(0, std::string(set).find('='));
