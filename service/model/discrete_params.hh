@@ -37,7 +37,10 @@ struct DiscreteParams {
   /// either (plug flow is advected, rest is left alone). false: every particle
   /// is advected and relaxed at every discrete step.
   bool skip_rest = true;
-  double relax_strain_overlap = 0.01;  ///< d
+  /// d. 0.005: the largest value whose flow matches relaxing every particle
+  /// (silo_w40: FWHM of -v_z 3.9 / 9.6 / 13.4 d at z = 0.5 / 5.5 / 10.5 for
+  /// 0.001, 0.005 and skip_rest = false; 0.01 narrows the upper zone to 11.2 d).
+  double relax_strain_overlap = 0.005;
   double rest_speed = 0.005;  ///< d / tau (a tenth of the seed's push speed)
   /// Discharged particles are put back on the free surface (a run without end).
   bool recycle = false;
