@@ -17,6 +17,8 @@ packages=(
   iproute2 util-linux
   paraview python3-paraview python3-h5py   # tests: ParaView's XDMF readers load the session sidecar (~130 MB download, ~700 MB installed)
   libcpp-httplib-dev nlohmann-json3-dev   # granview (HTTP server, command JSON)
+  libsystemd-dev prometheus-cpp-dev   # granflowd: sd_notify (Type=notify, watchdog), --metrics
+  systemd prometheus   # tests only: systemd-analyze verify of the unit file; a real Prometheus scrapes --metrics
   chromium chromium-driver python3-selenium   # tests only: granview's browser test (~77 s to install)
   python3-matplotlib lammps   # benchmarks only: tests/bench/sweep_runtime_error.py (plot; --lammps)
 )

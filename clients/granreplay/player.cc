@@ -244,9 +244,9 @@ void Player::handle_commands() {
   for (const granflow::ReplayCommand& c : inbox_.take()) {
     std::string reason;
     if (c.unit() != unit_) {
-      reason = fmt::format("unit '{}' is not this replay's unit '{}'", c.unit(), unit_);
-    } else if (c.source().empty()) {
-      reason = "no source";
+      reason = fmt::format("unit '{}' is not this replay's unit '{}'", dds::printable(c.unit(), 64), unit_);
+    } else if (std::string why = dds::source_rejection(c.source()); !why.empty()) {
+      reason = why;
     } else if (c.seq() == 0 || c.seq() <= seqs_.last(c.source())) {
       reason = fmt::format("seq {} already seen from '{}' (last {})", c.seq(), c.source(), seqs_.last(c.source()));
     } else {

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <exception>
+#include <filesystem>
 #include <map>
 #include <thread>
 
@@ -55,6 +56,10 @@ Daemon::Daemon(const DaemonOptions& options, const Scene& scene, const dds::Tran
   dds::validate_domain_id(options_.domain);
   build_model(std::move(restored));
   start_recording();
+  if (!options_.metrics.empty()) {
+    metrics_ = std::make_unique<DaemonMetrics>(options_.metrics, options_.unit);
+    logger("daemon")->info("Prometheus metrics on http://{}/metrics (port {})", options_.metrics, metrics_->port());
+  }
 
   auto log = logger("dds");
   participant_ = std::make_unique<dds::Participant>(options_.domain, "granflowd/" + options_.unit, transport);
@@ -239,14 +244,18 @@ void Daemon::handle_commands() {
 
 void Daemon::apply(const granflow::BoundaryCommand& c) {
   auto log = logger("daemon");
-  const std::string reason = dds::command_rejection(c, command_context(), seqs_);
-  if (c.unit() == options_.unit && !c.source().empty()) seqs_.record(c.source(), c.seq());
+  const dds::Verdict verdict = dds::judge_command(c, command_context(), seqs_);
+  const std::string& reason = verdict.reason;
+  if (c.unit() == options_.unit && c.seq() >= 1 && dds::source_rejection(c.source()).empty())
+    seqs_.record(c.source(), c.seq());
   if (!reason.empty()) {
-    log->warn("rejected {} seq {} from '{}': {}", dds::kind_name(c.kind()), c.seq(), c.source(), reason);
-    last_rejected_source_ = c.source();
+    log->warn("rejected {} seq {} from '{}': {}", dds::kind_name(c.kind()), c.seq(), dds::printable(c.source(), 64),
+              reason);
+    last_rejected_source_ = dds::printable(c.source());
     last_rejected_seq_ = c.seq();
     last_rejected_reason_ = reason;
     acknowledge(c, false, reason);
+    if (metrics_) metrics_->command(false, verdict.rule);
     return;
   }
   const bool was_stopped = mode() != Mode::running;
@@ -268,6 +277,7 @@ void Daemon::apply(const granflow::BoundaryCommand& c) {
         failure_ = fmt::format("reset failed: {}", e.what());
         log->error("{}", failure_);
         acknowledge(c, false, failure_);
+        if (metrics_) metrics_->command(false, "reset_failed");
         return;
       }
       break;
@@ -282,6 +292,7 @@ void Daemon::apply(const granflow::BoundaryCommand& c) {
   last_accepted_source_ = c.source();
   last_accepted_seq_ = c.seq();
   acknowledge(c, true, "");
+  if (metrics_) metrics_->command(true, "");
 }
 
 void Daemon::acknowledge(const granflow::BoundaryCommand& c, bool accepted, const std::string& reason) {
@@ -378,6 +389,11 @@ void Daemon::publish_status(Clock::time_point now) {
   }
   if (!status_writer_->write(&status)) logger("dds")->error("Status not written");
   if (recorder_) recorder_->record_status(status);
+  if (metrics_) {
+    std::error_code ec;
+    const auto bytes = recorder_ ? std::filesystem::file_size(recorder_->current_path(), ec) : 0;
+    metrics_->observe(status, ec ? 0.0 : static_cast<double>(bytes));
+  }
   logger("daemon")->debug("status: t = {:.4g} tau, {:.3g} x real time, health {}", status.sim_time(),
                           status.real_time_factor(), status.health());
   status_wall_ = now;
@@ -422,6 +438,14 @@ void Daemon::offer_frames() {
 
 // ---------------------------------------------------------------- the loop
 
+void Daemon::stall_for_test(const std::atomic<bool>& stop) const {
+  static const char* const stall_file = std::getenv("GRANFLOWD_TEST_STALL_FILE");
+  if (!stall_file || access(stall_file, F_OK) != 0) return;
+  logger("daemon")->warn("test hook: the loop stalls while {} exists", stall_file);
+  while (!stop.load() && access(stall_file, F_OK) == 0) std::this_thread::sleep_for(kMaxWait);
+  logger("daemon")->warn("test hook: the loop goes on");
+}
+
 void Daemon::run(const std::atomic<bool>& stop) {
   auto log = logger("daemon");
   log->info("serving unit '{}' (pid {}): pace {}{}, fields {:g} Hz, status {:g} Hz{}", options_.unit, getpid(),
@@ -439,9 +463,12 @@ void Daemon::run(const std::atomic<bool>& stop) {
   interval_running_ = false;  // the first Status has no interval to judge
   publish_state();
   publish_status(status_wall_);
+  notifier_.ready(fmt::format("serving unit '{}' from t = {:.6g} tau", options_.unit, model_->time()));
   const char* last_mode = "";
 
   while (!stop.load()) {
+    stall_for_test(stop);
+    notifier_.watchdog(Clock::now());
     handle_commands();
     if (options_.duration && model_->time() >= *options_.duration - 1e-12) {
       log->info("reached --duration {:g} tau", *options_.duration);
@@ -483,6 +510,7 @@ void Daemon::run(const std::atomic<bool>& stop) {
     }
     inbox_.wait_until(wake);
   }
+  notifier_.stopping(fmt::format("stopping at t = {:.6g} tau", model_->time()));
   log->info("stopping at t = {:.6g} tau after {} continuum steps", model_->time(), model_->continuum().steps());
   checkpoint(true);
   publish_state();

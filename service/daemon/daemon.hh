@@ -18,9 +18,11 @@
 #include "cli/run_model.hh"
 #include "dds/match_counter.hh"
 #include "dds/reply_inbox.hh"
+#include "daemon/daemon_metrics.hh"
 #include "daemon/daemon_options.hh"
 #include "daemon/pacer.hh"
 #include "daemon/sample_handoff.hh"
+#include "daemon/service_notifier.hh"
 #include "daemon/session_recorder.hh"
 #include "dds/command_validation.hh"
 #include "dds/participant.hh"
@@ -69,6 +71,9 @@ class Daemon {
   void publish_state();
   void publish_status(Clock::time_point now);
   void offer_frames();
+  /// Test hook: while the file named by GRANFLOWD_TEST_STALL_FILE exists, the
+  /// loop stands still (no steps, no answers, no watchdog pings) until `stop`.
+  void stall_for_test(const std::atomic<bool>& stop) const;
   std::string health(std::string& message) const;
 
   DaemonOptions options_;
@@ -79,6 +84,8 @@ class Daemon {
   std::unique_ptr<Checkpointer> checkpoints_;  ///< --checkpoint-every, or null
   std::vector<double> velocity_scratch_;  ///< cell-centre velocity of the frame being assembled
   std::unique_ptr<SessionRecorder> recorder_;  ///< --record; null without
+  std::unique_ptr<DaemonMetrics> metrics_;     ///< --metrics; null without
+  ServiceNotifier notifier_;                   ///< systemd's READY / WATCHDOG / STOPPING (no-op outside systemd)
 
   // boundary state kept by the daemon
   bool paused_ = false;

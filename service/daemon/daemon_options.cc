@@ -19,6 +19,12 @@ void add_daemon_options(CLI::App& app, DaemonOptions& o) {
                              ->type_name("CKPT.h5")
                              ->excludes(scene);
   scene->excludes(restore);
+  app.add_option("--restore-latest", o.restore_latest,
+                 "Continue from the newest checkpoint in DIR that reads completely (skipping truncated or corrupt "
+                 "ones); the --scene at t = 0 when DIR has none (systemd restarts, docs/deploy.md)")
+      ->type_name("DIR")
+      ->needs(scene)
+      ->excludes(restore);
   app.add_option("--checkpoint-every", o.checkpoint_every,
                  "Write a checkpoint every this much sim time (and one when stopping), tau; 0 = none")
       ->capture_default_str()
@@ -67,6 +73,9 @@ void add_daemon_options(CLI::App& app, DaemonOptions& o) {
                  "Start the next file after this many wall seconds per file; 0 = no limit")
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
+  app.add_option("--metrics", o.metrics,
+                 "Serve Prometheus metrics at http://HOST:PORT/metrics (PORT alone: on 127.0.0.1); default: off")
+      ->type_name("HOST:PORT");
   app.add_option("--log-level", o.log_level, "Log level of all subsystems")
       ->capture_default_str()
       ->check(CLI::IsMember(log_level_names()));

@@ -12,6 +12,7 @@ namespace granflow {
 struct DaemonOptions {
   std::string scene;                ///< scene TOML file; empty with --restore
   std::string restore;              ///< checkpoint to continue from instead of the scene's t = 0
+  std::string restore_latest;       ///< directory: continue from its newest complete checkpoint, else the scene
   double checkpoint_every = 0;      ///< sim time between checkpoints, tau; 0 = none
   std::string checkpoint_dir = "checkpoints";  ///< directory of the checkpoints
   std::vector<std::string> sets;    ///< --set SECTION.KEY=VALUE overrides
@@ -24,6 +25,7 @@ struct DaemonOptions {
   std::string dds_config;           ///< TOML file with a [dds] table (docs/dds.md); "" = loopback only
   std::optional<double> duration;   ///< stop after this sim time, tau (scripted runs)
   std::string log_level = "info";
+  std::string metrics;              ///< HOST:PORT (or PORT, on 127.0.0.1) of the Prometheus /metrics; "" = off
 
   // Recording (docs/session.md, "granflowd recordings"); off without --record.
   std::string record;                       ///< first file of the recording, e.g. run.h5; "" = none

@@ -6,6 +6,8 @@
 //   deploy/netns-launch build/bin/granflowd --restore checkpoints/checkpoint_step000012345_t20.0004.h5
 //
 //   deploy/netns-launch build/bin/granflowd --scene config/silo_seed.toml --record run.h5
+//   deploy/netns-launch build/bin/granflowd --scene config/silo_seed.toml --restore-latest ckpt --checkpoint-every 10
+//       --checkpoint-dir ckpt --metrics 127.0.0.1:9464   (under systemd: deploy/systemd/granflowd@.service)
 //
 // Exit codes (model/errors.hh): 0 after SIGINT/SIGTERM or --duration, 64
 // usage, 65 bad data file, 70 software / failed initial equilibrium, 74 io,
@@ -22,6 +24,7 @@
 #include "cli/checkpoints.hh"
 #include "daemon/daemon.hh"
 #include "daemon/daemon_options.hh"
+#include "daemon/latest_checkpoint.hh"
 #include "dds/shm_cleanup.hh"
 #include "dds/transport_config.hh"
 #include "io/scene_file.hh"
@@ -70,9 +73,18 @@ int main(int argc, char** argv) {
     auto log = granflow::logger("daemon");
     if (o.scene.empty() == o.restore.empty()) throw granflow::UsageError("give --scene FILE.toml or --restore CKPT.h5");
     granflow::RestoredRun restored;
+    std::string restored_from = o.restore;
     if (!o.restore.empty()) restored = granflow::restore_run(o.restore, o.sets);
-    const granflow::Scene scene = o.restore.empty() ? granflow::load_scene(o.scene, o.sets) : restored.scene;
-    log->info("scene '{}' from {}{}", scene.name, o.restore.empty() ? o.scene : o.restore,
+    if (!o.restore_latest.empty()) {
+      if (auto latest = granflow::restore_latest(o.restore_latest, o.sets)) {
+        restored = std::move(latest->run);
+        restored_from = latest->path;
+        log->info("--restore-latest: continuing from {} at t = {:.6g} tau ({} newer skipped)", latest->path,
+                  restored.model->time(), latest->skipped.size());
+      }
+    }
+    const granflow::Scene scene = restored.model ? restored.scene : granflow::load_scene(o.scene, o.sets);
+    log->info("scene '{}' from {}{}", scene.name, restored.model ? restored_from : o.scene,
               o.sets.empty() ? "" : fmt::format(" with --set {}", fmt::join(o.sets, ", ")));
     granflow::dds::TransportConfig transport;
     if (!o.dds_config.empty()) transport = granflow::dds::read_transport_config(o.dds_config);

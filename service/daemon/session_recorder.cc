@@ -179,6 +179,11 @@ void SessionRecorder::record_state(const granflow::BoundaryState& s) {
   push(r, false);
 }
 
+std::string SessionRecorder::current_path() const {
+  std::lock_guard lock(mutex_);
+  return current_path_;
+}
+
 std::string SessionRecorder::description() const {
   std::lock_guard lock(mutex_);
   return failure_.empty() ? "recording " + current_path_ : "failed: " + failure_;

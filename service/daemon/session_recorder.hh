@@ -96,6 +96,8 @@ class SessionRecorder {
 
   /// "recording PATH" (the part being written) or "failed: reason".
   std::string description() const;
+  /// The file being written now ("" before the first is created).
+  std::string current_path() const;
   uint64_t frames_written() const { return frames_written_; }  ///< frames flushed to disk, all parts
   uint64_t frames_dropped() const { return frames_dropped_; }  ///< frames dropped at the handoff (writer behind)
   double loop_seconds() const { return loop_seconds_; }       ///< wall seconds the step loop spent in tick()

@@ -8,6 +8,7 @@ add_library(granflow_dds STATIC
   topic_qos.cc
   participant.cc
   shm_cleanup.cc
+  seq_history.cc
   command_validation.cc
   field_frame_builder.cc
   reply_readers.cc)

@@ -3,10 +3,11 @@
 // into BoundaryState.last_rejected_reason.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
-#include <map>
 #include <string>
 
+#include "dds/seq_history.hh"
 #include "granflow.h"
 
 namespace granflow::dds {
@@ -14,6 +15,8 @@ namespace granflow::dds {
 /// Fastest plate speed a command may ask for, sqrt(g d) (the pushed-base
 /// experiments use <= 0.1; the model's plate steps stay far below a cell).
 inline constexpr double kMaxPushSpeed = 1.0;
+/// Longest source a command may name, bytes ("granctl@" + a 253-byte host name + ":pid" fits).
+inline constexpr std::size_t kMaxSourceBytes = 272;
 
 /// What a command is checked against: the daemon's unit and the model's
 /// boundaries now.
@@ -27,20 +30,29 @@ struct CommandContext {
   bool failed = false;          ///< the model failed numerically: only reset, pause, resume
 };
 
-/// The seqs each source has used: a seq at or below the highest one seen
-/// from a source (accepted or rejected) is a duplicate.
-class SeqHistory {
- public:
-  /// 0 if nothing was seen from `source`.
-  uint64_t last(const std::string& source) const;
-  void record(const std::string& source, uint64_t seq);
-  void clear() { last_.clear(); }
+/// Why `source` cannot name a command's sender: empty, longer than
+/// kMaxSourceBytes, not UTF-8, or with control characters; "" if it can.
+/// A command's seq is recorded only when its source passes (and its unit is this daemon's).
+std::string source_rejection(const std::string& source);
 
- private:
-  std::map<std::string, uint64_t> last_;
+/// `text` as it may go into a log line, a reason or a JSON string: bytes
+/// that are not printable UTF-8 as \xNN, cut after `max_bytes` with the
+/// length said. A valid source or unit comes back unchanged.
+std::string printable(const std::string& text, std::size_t max_bytes = kMaxSourceBytes);
+
+/// The fate of a command: the rule it breaks (a short name for counting:
+/// unit, source, seq, kind, model_failed, orifice_width, push_speed) and
+/// why; both empty when it is valid.
+struct Verdict {
+  std::string rule;
+  std::string reason;
+  bool accepted() const { return reason.empty(); }
 };
+/// Judges `command` against the rules of docs/daemon.md, "Commands". Does not record its seq.
+Verdict judge_command(const granflow::BoundaryCommand& command, const CommandContext& context,
+                      const SeqHistory& history);
 
-/// Why `command` must be rejected; "" if it is valid. Does not record its seq.
+/// Why `command` must be rejected; "" if it is valid (judge_command's reason).
 std::string command_rejection(const granflow::BoundaryCommand& command, const CommandContext& context,
                               const SeqHistory& history);
 

@@ -55,6 +55,20 @@ gtest_discover_tests(granflow_daemon_recording_tests DISCOVERY_MODE PRE_TEST
 gtest_discover_tests(granflow_daemon_timing_tests DISCOVERY_MODE PRE_TEST
   PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE LABELS "integration;dds")
 
+# The command path under attack (issue 13): a hostile flood through real DDS
+# to a recording granflowd. 5000 commands here; the 1e5 run on demand
+# (GRANFLOW_FUZZ_COMMANDS, the file's head). Serially: it loads both cores.
+add_executable(granflow_command_fuzz_tests command_fuzz_test.cc)
+target_compile_definitions(granflow_command_fuzz_tests PRIVATE
+  GRANFLOWD_BIN="$<TARGET_FILE:granflowd>"
+  GRANFLOW_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+target_link_libraries(granflow_command_fuzz_tests PRIVATE granflow_dds granflow_test_support GTest::gtest_main)
+add_dependencies(granflow_command_fuzz_tests granflowd)
+set_target_properties(granflow_command_fuzz_tests PROPERTIES
+  CROSSCOMPILING_EMULATOR ${CMAKE_SOURCE_DIR}/deploy/netns-launch)
+gtest_discover_tests(granflow_command_fuzz_tests DISCOVERY_MODE PRE_TEST
+  PROPERTIES TIMEOUT 180 RUN_SERIAL TRUE LABELS "integration;dds")
+
 # granflowd restored from a checkpoint that `granflow run` wrote (issue 6).
 add_executable(granflow_daemon_checkpoint_tests daemon_checkpoint_test.cc)
 target_compile_definitions(granflow_daemon_checkpoint_tests PRIVATE

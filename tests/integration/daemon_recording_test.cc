@@ -30,34 +30,13 @@
 #include "support/temp_dir.hh"
 
 using granflow::test::DaemonClient;
+using granflow::test::member;
+using granflow::test::text_member;
 using granflow::test::start_daemon;
 using granflow::test::TempDir;
 
 namespace {
 
-
-/// Rows of a compound table: one member, read by name (the reader's own type,
-/// so the layout is checked independently of the writer's structs).
-template <class T>
-std::vector<T> member(const H5::DataSet& ds, const char* name, const H5::DataType& type) {
-  const size_t n = granflow::test::dims(ds)[0];
-  std::vector<T> out(n);
-  if (n == 0) return out;
-  H5::CompType t(sizeof(T));
-  t.insertMember(name, 0, type);
-  ds.read(out.data(), t);
-  return out;
-}
-
-std::vector<std::string> text_member(const H5::DataSet& ds, const char* name, size_t len) {
-  struct Text {
-    char c[256];
-  };
-  auto raw = member<Text>(ds, name, H5::StrType(H5::PredType::C_S1, len));
-  std::vector<std::string> out;
-  for (const Text& t : raw) out.emplace_back(t.c, strnlen(t.c, len));
-  return out;
-}
 
 /// Number of times `needle` occurs in `text`.
 size_t count(const std::string& text, const std::string& needle) {

@@ -95,3 +95,51 @@ TEST(CommandValidation, AFailedModelTakesOnlyResetPauseResume) {
   EXPECT_EQ(reject(command(granflow::RESET), failed), "");
   EXPECT_EQ(reject(command(granflow::PAUSE), failed), "");
 }
+
+TEST(CommandValidation, SourcesMustBeShortPrintableUtf8) {
+  auto c = command(granflow::PAUSE);
+  c.source(std::string(granflow::dds::kMaxSourceBytes, 'a'));
+  EXPECT_EQ(reject(c), "");
+  c.source(std::string(10'000, 'a'));
+  EXPECT_NE(reject(c).find("source is 10000 bytes, longer than"), std::string::npos);
+  EXPECT_LT(reject(c).size(), 200u) << "the reason quotes only the start of a long source";
+  for (const char* bad : {"op\xff", "op\xc0\xaf" /* overlong '/' */, "op\xed\xa0\x80" /* surrogate */, "op\n",
+                          "op\x7f", "op\xc2\x85" /* C1 NEL */, "op\xe2\x82" /* cut short */}) {
+    c.source(bad);
+    const std::string why = reject(c);
+    EXPECT_NE(why.find("is not printable UTF-8"), std::string::npos) << granflow::dds::printable(bad);
+    EXPECT_EQ(why.find('\xff'), std::string::npos);
+  }
+  c.source("Bediener \xc3\xb6" "\xe2\x82\xac \xf0\x9f\x98\x80");  // ö € and an emoji: printable UTF-8
+  EXPECT_EQ(reject(c), "");
+  EXPECT_EQ(granflow::dds::printable("op\xff\n"), "op\\xff\\x0a");
+  EXPECT_EQ(granflow::dds::printable(std::string(100, 'a'), 10), "aaaaaaaaaa... (100 bytes)");
+  auto foreign = command(granflow::PAUSE);
+  foreign.unit(std::string(10'000, '\xfe'));
+  const std::string why = reject(foreign);
+  EXPECT_NE(why.find("is not this daemon's unit 'silo'"), std::string::npos);
+  EXPECT_LT(why.size(), 200u);
+  EXPECT_EQ(why.find('\xfe'), std::string::npos);
+}
+
+TEST(SeqHistory, ForgetsTheLeastRecentlyHeardSourcePastItsCapacity) {
+  granflow::dds::SeqHistory h(3);
+  h.record("a", 5);
+  h.record("b", 1);
+  h.record("c", 1);
+  h.record("a", 2);  // a heard again (the highest seq stays): b is now the least recent
+  EXPECT_EQ(h.last("a"), 5u);
+  h.record("d", 7);
+  EXPECT_EQ(h.size(), 3u);
+  EXPECT_EQ(h.forgotten(), 1u);
+  EXPECT_EQ(h.last("b"), 0u) << "b forgotten";
+  EXPECT_EQ(h.last("a"), 5u);
+  EXPECT_EQ(h.last("c"), 1u);
+  EXPECT_EQ(h.last("d"), 7u);
+  for (int i = 0; i < 100'000; ++i) h.record("flood" + std::to_string(i), 1);
+  EXPECT_EQ(h.size(), 3u) << "bounded whatever the number of sources";
+  EXPECT_EQ(h.last("flood99999"), 1u);
+  EXPECT_EQ(h.last("a"), 0u);
+  h.clear();
+  EXPECT_EQ(h.size(), 0u);
+}
