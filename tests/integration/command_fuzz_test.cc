@@ -42,6 +42,7 @@
 
 #include <fmt/format.h>
 
+#include "dds/command_validation.hh"
 #include "integration/daemon_client.hh"
 #include "support/dds_domains.hh"
 #include "support/h5_read.hh"
@@ -307,7 +308,7 @@ TEST(CommandFuzz, AHostileFloodIsAnsweredOneAckEachAndChangesOnlyWhatItMay) {
   auto daemon = start_daemon(dds_domain::daemon_fuzz, kUnit, "config/tests/silo_small.toml",
                              {"--set", "push.x_min=20", "--set", "push.x_max=26", "--set", "push.z_max=3", "--pace",
                               "realtime", "--bead-diameter", "0.01", "--status-hz", "5", "--fields-hz", "5",
-                              "--record", recording});
+                              "--record", recording, "--log-level", std::getenv("GRANFLOW_FUZZ_DAEMON_LOG") ? std::getenv("GRANFLOW_FUZZ_DAEMON_LOG") : "info"});
   FuzzClient client(dds_domain::daemon_fuzz);
   ASSERT_TRUE(client.wait_for_daemon(60)) << daemon->err();
   const auto first_state = wait_sample<granflow::BoundaryState>(client.state(), 30, [](const auto&) { return true; });
@@ -323,6 +324,7 @@ TEST(CommandFuzz, AHostileFloodIsAnsweredOneAckEachAndChangesOnlyWhatItMay) {
   long sent = 0, accepted = 0, rejected = 0, extra_acks = 0, syncs = 0;
   size_t acks_used = 0;
   long rss_before = -1;
+  std::vector<long> rss_trace;  // kB, every tenth of the flood
   double flood_seconds = 0;
 
   // Takes the acks that arrived, in order: each answers the oldest unanswered command of its key.
@@ -392,6 +394,7 @@ TEST(CommandFuzz, AHostileFloodIsAnsweredOneAckEachAndChangesOnlyWhatItMay) {
     flood_seconds += std::chrono::duration<double>(Clock::now() - burst_start).count();
     ASSERT_TRUE(daemon->running()) << daemon->err().substr(0, 4000);
     if (rss_before < 0) rss_before = rss_kb(daemon->pid());  // after the first burst: buffers at their size
+    if (sent % (count / 10 + 1) < static_cast<long>(kBurst) + syncs) rss_trace.push_back(rss_kb(daemon->pid()));
   }
   const long rss_after = rss_kb(daemon->pid());
   std::this_thread::sleep_for(std::chrono::seconds(1));  // a second ack for anything would arrive by now
@@ -494,6 +497,8 @@ TEST(CommandFuzz, AHostileFloodIsAnsweredOneAckEachAndChangesOnlyWhatItMay) {
                    100.0 * static_cast<double>(rss_after - rss_before) / static_cast<double>(rss_before))
             << "accepted by kind:";
   for (const auto& [kind, n] : accepted_by_kind) std::cout << fmt::format(" {} {}", kind, n);
+  std::cout << "\nRSS during the flood, kB:";
+  for (long kb : rss_trace) std::cout << " " << kb;
   std::cout << "\nrejections by reason:\n";
   std::vector<std::pair<long, std::string>> by_count;
   for (const auto& [rule, n] : rejections) by_count.push_back({n, rule});
