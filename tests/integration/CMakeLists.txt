@@ -38,7 +38,7 @@ gtest_discover_tests(granflow_dds_tests DISCOVERY_MODE PRE_TEST PROPERTIES TIMEO
 # granflowd with an in-test client (daemon_client.hh): commands, late joiners,
 # units, failure; and, serially (they time things), pacing, signals, idle CPU
 # and stale shared memory. Each in a private network namespace.
-foreach(suite commands timing recording)
+foreach(suite commands timing recording systemd)
   add_executable(granflow_daemon_${suite}_tests daemon_${suite}_test.cc)
   target_compile_definitions(granflow_daemon_${suite}_tests PRIVATE
     GRANFLOWD_BIN="$<TARGET_FILE:granflowd>"
@@ -52,6 +52,9 @@ gtest_discover_tests(granflow_daemon_commands_tests DISCOVERY_MODE PRE_TEST
   PROPERTIES TIMEOUT 120 LABELS "integration;dds")
 gtest_discover_tests(granflow_daemon_recording_tests DISCOVERY_MODE PRE_TEST
   PROPERTIES TIMEOUT 120 LABELS "integration;dds")
+# systemd: the unit file (systemd-analyze), sd_notify and the watchdog (it times pings: serially), --restore-latest.
+gtest_discover_tests(granflow_daemon_systemd_tests DISCOVERY_MODE PRE_TEST
+  PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE LABELS "integration;dds")
 gtest_discover_tests(granflow_daemon_timing_tests DISCOVERY_MODE PRE_TEST
   PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE LABELS "integration;dds")
 

@@ -20,6 +20,9 @@ inline constexpr int daemon_idle = 116;
 inline constexpr int daemon_shm = 117;
 inline constexpr int daemon_killed_client = 118;
 inline constexpr int daemon_fuzz = 119;  // tests/integration/command_fuzz_test.cc
+inline constexpr int daemon_systemd = 120;  // tests/integration/daemon_systemd_test.cc
+inline constexpr int daemon_restore_latest = 121;
+inline constexpr int daemon_metrics = 122;  // tests/integration/daemon_metrics_test.cc
 inline constexpr int bench_frames = 130;
 
 // granflowd restored from a checkpoint (tests/integration/daemon_checkpoint_test.cc).
