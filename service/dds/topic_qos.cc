@@ -13,6 +13,12 @@ struct TopicPolicies {
   fdds::HistoryQosPolicyKind history = fdds::KEEP_LAST_HISTORY_QOS;
   int depth = 1;
   bool asynchronous = false;  ///< writer: hand samples to Fast DDS's sender thread
+  /// Payload memory: preallocated and grown to the largest sample seen (the
+  /// frames: same size every time), or allocated per sample and freed once
+  /// it is taken (commands and acks: small, but anyone may send a 10 kB
+  /// string, and a pool grown to that would keep it forever, per slot).
+  eprosima::fastrtps::rtps::MemoryManagementPolicy_t memory =
+      eprosima::fastrtps::rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
 };
 
 TopicPolicies policies(TopicKind kind) {
@@ -24,6 +30,7 @@ TopicPolicies policies(TopicKind kind) {
     case TopicKind::replay_ack:
       p.history = fdds::KEEP_ALL_HISTORY_QOS;
       p.depth = 100;
+      p.memory = eprosima::fastrtps::rtps::DYNAMIC_RESERVE_MEMORY_MODE;
       break;
     case TopicKind::state:
     case TopicKind::status:
@@ -49,7 +56,7 @@ fdds::DataWriterQos writer_qos(TopicKind kind) {
   qos.durability().kind = p.durability;
   qos.history().kind = p.history;
   qos.history().depth = p.depth;
-  qos.endpoint().history_memory_policy = eprosima::fastrtps::rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
+  qos.endpoint().history_memory_policy = p.memory;
   if (p.asynchronous) qos.publish_mode().kind = fdds::ASYNCHRONOUS_PUBLISH_MODE;
   return qos;
 }
@@ -61,7 +68,7 @@ fdds::DataReaderQos reader_qos(TopicKind kind) {
   qos.durability().kind = p.durability;
   qos.history().kind = p.history;
   qos.history().depth = p.depth;
-  qos.endpoint().history_memory_policy = eprosima::fastrtps::rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
+  qos.endpoint().history_memory_policy = p.memory;
   return qos;
 }
 

@@ -17,6 +17,8 @@ target_compile_definitions(granflow_integration_tests PRIVATE
   PVPYTHON="${PVPYTHON_EXECUTABLE}")
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
+pkg_check_modules(CPP_HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
+find_package(nlohmann_json REQUIRED)
 target_link_libraries(granflow_integration_tests PRIVATE granflow_cli granflow_io granflow_test_support
   GTest::gtest_main PkgConfig::CAIRO)
 add_dependencies(granflow_integration_tests granflow)
@@ -71,6 +73,21 @@ set_target_properties(granflow_command_fuzz_tests PROPERTIES
   CROSSCOMPILING_EMULATOR ${CMAKE_SOURCE_DIR}/deploy/netns-launch)
 gtest_discover_tests(granflow_command_fuzz_tests DISCOVERY_MODE PRE_TEST
   PROPERTIES TIMEOUT 180 RUN_SERIAL TRUE LABELS "integration;dds")
+
+# granflowd --metrics scraped by the real Prometheus server (Debian's
+# prometheus), a granctl command counted. Serially: fixed loopback ports.
+add_executable(granflow_daemon_metrics_tests daemon_metrics_test.cc)
+target_compile_definitions(granflow_daemon_metrics_tests PRIVATE
+  GRANFLOWD_BIN="$<TARGET_FILE:granflowd>"
+  GRANCTL_BIN="$<TARGET_FILE:granctl>"
+  GRANFLOW_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+target_link_libraries(granflow_daemon_metrics_tests PRIVATE granflow_test_support PkgConfig::CPP_HTTPLIB
+  nlohmann_json::nlohmann_json fmt::fmt GTest::gtest_main)
+add_dependencies(granflow_daemon_metrics_tests granflowd granctl)
+set_target_properties(granflow_daemon_metrics_tests PROPERTIES
+  CROSSCOMPILING_EMULATOR ${CMAKE_SOURCE_DIR}/deploy/netns-launch)
+gtest_discover_tests(granflow_daemon_metrics_tests DISCOVERY_MODE PRE_TEST
+  PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE LABELS "integration;dds")
 
 # granflowd restored from a checkpoint that `granflow run` wrote (issue 6).
 add_executable(granflow_daemon_checkpoint_tests daemon_checkpoint_test.cc)
@@ -140,8 +157,6 @@ gtest_discover_tests(granreplay_tests DISCOVERY_MODE PRE_TEST
 # granview's HTTP side: granview as a child process, an HTTP client and a fake
 # daemon in the test (hostile requests, --read-only, decimation, a stalled
 # stream, command acks). In a private network namespace.
-find_package(PkgConfig REQUIRED)
-pkg_check_modules(CPP_HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 add_executable(granview_server_tests granview_server_test.cc)
 target_compile_definitions(granview_server_tests PRIVATE GRANVIEW_BIN="$<TARGET_FILE:granview>")
 target_link_libraries(granview_server_tests PRIVATE granflow_dds granflow_test_support PkgConfig::CPP_HTTPLIB

@@ -422,6 +422,8 @@ TEST(CommandFuzz, AHostileFloodIsAnsweredOneAckEachAndChangesOnlyWhatItMay) {
   const size_t accepted_before = static_cast<size_t>(accepted);
   settle_acks();
   EXPECT_EQ(static_cast<size_t>(accepted), accepted_before + 2) << "reset and open after the flood accepted";
+  // Statuses from before the reset may still be in flight: the ones after 0.5 s are the restarted model's.
+  wait_sample<granflow::Status>(client.status(), 0.5, [](const auto&) { return false; });
   const auto s1 = wait_sample<granflow::Status>(client.status(), 10, [](const auto& s) {
     return s.health() == "ok" || s.health() == "lagging";  // lagging: a loaded machine
   });
