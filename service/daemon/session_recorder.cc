@@ -216,8 +216,14 @@ void SessionRecorder::fail(const std::string& cause) {
 bool SessionRecorder::ensure_open() {
   if (failed()) return false;
   if (!part_pending_) return true;
+  // Never over an existing file: a daemon restarted with the same --record
+  // (systemd) goes on with the next free part; the directory is made if missing.
+  std::error_code ec;
+  while (std::filesystem::exists(recording_part_path(options_.path, part_), ec)) ++part_;
   const std::string path = recording_part_path(options_.path, part_);
   try {
+    if (const auto dir = std::filesystem::path(path).parent_path(); !dir.empty())
+      std::filesystem::create_directories(dir);
     RecordingInfo info = info_;
     info.part = part_;
     info.previous = part_ == 0 ? "" : file_name(recording_part_path(options_.path, part_ - 1));

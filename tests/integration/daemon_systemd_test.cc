@@ -183,5 +183,22 @@ TEST(DaemonSystemd, RestoreLatestTakesTheNewestCompleteCheckpointAndSkipsATrunca
   EXPECT_NE(r.err.find(fmt::format("no complete checkpoint ({} skipped)", files.size())), std::string::npos) << r.err;
 }
 
+TEST(DaemonSystemd, ARestartRecordsBesideThePreviousRecordingNotOverIt) {
+  // The unit's --record path is the same in every life of the service: the
+  // second life must keep the first's file and write the next part.
+  TempDir tmp;
+  const std::string first = tmp.path() + "/recordings/session.h5";  // recordings/ does not exist yet
+  ProcessResult r = run_daemon(0.3, {"--record", first});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  ASSERT_TRUE(fs::exists(first)) << r.err;
+  const auto size = fs::file_size(first);
+  const auto written = fs::last_write_time(first);
+  r = run_daemon(0.3, {"--record", first});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(fs::file_size(first), size);
+  EXPECT_EQ(fs::last_write_time(first), written) << "the first life's recording was rewritten";
+  EXPECT_TRUE(fs::exists(tmp.path() + "/recordings/session-001.h5")) << r.err;
+}
+
 }  // namespace
 }  // namespace granflow::test
