@@ -7,6 +7,8 @@
 #include <exception>
 #include <filesystem>
 
+#include <stdexcept>
+
 #include <fmt/format.h>
 
 #include "cli/logging.hh"
@@ -222,8 +224,10 @@ bool SessionRecorder::ensure_open() {
   while (std::filesystem::exists(recording_part_path(options_.path, part_), ec)) ++part_;
   const std::string path = recording_part_path(options_.path, part_);
   try {
-    if (const auto dir = std::filesystem::path(path).parent_path(); !dir.empty())
-      std::filesystem::create_directories(dir);
+    if (const auto dir = std::filesystem::path(path).parent_path(); !dir.empty()) {
+      std::filesystem::create_directories(dir, ec);
+      if (ec) throw std::runtime_error(fmt::format("{}: cannot create its directory: {}", path, ec.message()));
+    }
     RecordingInfo info = info_;
     info.part = part_;
     info.previous = part_ == 0 ? "" : file_name(recording_part_path(options_.path, part_ - 1));

@@ -221,18 +221,7 @@ class FuzzClient {
     ack_thread_.join();
   }
 
-  bool wait_for_daemon(double seconds) {
-    const auto deadline = Clock::now() + std::chrono::duration<double>(seconds);
-    while (Clock::now() < deadline) {
-      fdds::PublicationMatchedStatus pub{};
-      fdds::SubscriptionMatchedStatus sub{};
-      commands_->get_publication_matched_status(pub);
-      acks_->get_subscription_matched_status(sub);
-      if (pub.current_count > 0 && sub.current_count > 0) return true;
-      std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    }
-    return false;
-  }
+  bool wait_for_daemon(double seconds) { return wait_matched(commands_, acks_, seconds); }
 
   /// Writes `c` (retrying while the writer's history is full); false if it never went.
   bool send(const granflow::BoundaryCommand& c) {

@@ -61,6 +61,20 @@ std::optional<T> wait_sample(fdds::DataReader* reader, double seconds, const std
   return std::nullopt;
 }
 
+/// Waits up to `seconds` until `commands` has a matched reader and `acks` a matched writer (the daemon's).
+inline bool wait_matched(fdds::DataWriter* commands, fdds::DataReader* acks, double seconds) {
+  const auto deadline = Clock::now() + std::chrono::duration<double>(seconds);
+  while (Clock::now() < deadline) {
+    fdds::PublicationMatchedStatus pub{};
+    fdds::SubscriptionMatchedStatus sub{};
+    commands->get_publication_matched_status(pub);
+    acks->get_subscription_matched_status(sub);
+    if (pub.current_count > 0 && sub.current_count > 0) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  return false;
+}
+
 class DaemonClient {
  public:
   DaemonClient(int domain, const std::string& unit, const std::string& source = "",
@@ -75,18 +89,7 @@ class DaemonClient {
   }
 
   /// Waits until the daemon's command reader and ack writer are matched.
-  bool wait_for_daemon(double seconds = 60) {
-    const auto deadline = Clock::now() + std::chrono::duration<double>(seconds);
-    while (Clock::now() < deadline) {
-      fdds::PublicationMatchedStatus pub{};
-      fdds::SubscriptionMatchedStatus sub{};
-      commands_->get_publication_matched_status(pub);
-      acks_->get_subscription_matched_status(sub);
-      if (pub.current_count > 0 && sub.current_count > 0) return true;
-      std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    }
-    return false;
-  }
+  bool wait_for_daemon(double seconds = 60) { return wait_matched(commands_, acks_, seconds); }
 
   /// A command for this client's unit with the next seq.
   granflow::BoundaryCommand command(granflow::CommandKind kind) {
