@@ -14,7 +14,9 @@
 //
 // Count and time are bounded (environment): GRANFLOW_FUZZ_COMMANDS (default
 // 5000), GRANFLOW_FUZZ_SECONDS (default 60: not sending everything within it
-// fails), GRANFLOW_FUZZ_SEED (default 13). The report (commands per second,
+// fails), GRANFLOW_FUZZ_SEED (default 13), GRANFLOW_FUZZ_BURST (default 1000
+// commands between two syncs), GRANFLOW_FUZZ_DAEMON_LOG (the daemon's
+// --log-level, default info). The report (commands per second,
 // RSS, rejections by reason) goes to stdout. The 1e5 run of docs/daemon.md:
 //
 //   GRANFLOW_FUZZ_COMMANDS=100000 GRANFLOW_FUZZ_SECONDS=900 deploy/netns-launch
@@ -52,18 +54,19 @@ namespace granflow::test {
 namespace {
 
 constexpr const char* kUnit = "fuzz";
-constexpr size_t kBurst = 1000;
+/// Commands per burst (GRANFLOW_FUZZ_BURST; 1000 by default).
+const size_t kBurst = static_cast<size_t>(std::max(1L, std::atol(std::getenv("GRANFLOW_FUZZ_BURST") ? std::getenv("GRANFLOW_FUZZ_BURST") : "1000")));
 
 long env_long(const char* name, long fallback) {
   const char* v = std::getenv(name);
   return v && *v ? std::stol(v) : fallback;
 }
 
-/// Resident set size of `pid`, kB (VmRSS in /proc/PID/status).
-long rss_kb(pid_t pid) {
+/// Resident set size of `pid`, kB: VmRSS (now) or VmHWM (the peak) in /proc/PID/status.
+long rss_kb(pid_t pid, const std::string& field = "VmRSS:") {
   std::ifstream in(fmt::format("/proc/{}/status", pid));
   for (std::string line; std::getline(in, line);)
-    if (line.rfind("VmRSS:", 0) == 0) return std::stol(line.substr(6));
+    if (line.rfind(field, 0) == 0) return std::stol(line.substr(field.size()));
   return -1;
 }
 
@@ -385,7 +388,7 @@ TEST(CommandFuzz, AHostileFloodIsAnsweredOneAckEachAndChangesOnlyWhatItMay) {
     if (rss_before < 0) rss_before = rss_kb(daemon->pid());  // after the first burst: buffers at their size
     if (sent % (count / 10 + 1) < static_cast<long>(kBurst) + syncs) rss_trace.push_back(rss_kb(daemon->pid()));
   }
-  const long rss_after = rss_kb(daemon->pid());
+  const long rss_after = rss_kb(daemon->pid()), rss_peak = rss_kb(daemon->pid(), "VmHWM:");
   std::this_thread::sleep_for(std::chrono::seconds(1));  // a second ack for anything would arrive by now
   settle_acks();
   EXPECT_EQ(extra_acks, 0) << "acks for no command, or a second ack for one";
@@ -483,9 +486,9 @@ TEST(CommandFuzz, AHostileFloodIsAnsweredOneAckEachAndChangesOnlyWhatItMay) {
   const double per_second = static_cast<double>(sent) / flood_seconds;
   std::cout << fmt::format(
                    "fuzz report: {} commands (seed {}) in {:.1f} s of flood: {:.0f} commands/s; accepted {}, "
-                   "rejected {}; daemon RSS {} kB after the first burst, {} kB after the flood ({:+.1f} %)\n",
+                   "rejected {}; daemon RSS {} kB after the first burst, {} kB after the flood ({:+.1f} %), peak {} kB\n",
                    sent, seed, flood_seconds, per_second, accepted, rejected, rss_before, rss_after,
-                   100.0 * static_cast<double>(rss_after - rss_before) / static_cast<double>(rss_before))
+                   100.0 * static_cast<double>(rss_after - rss_before) / static_cast<double>(rss_before), rss_peak)
             << "accepted by kind:";
   for (const auto& [kind, n] : accepted_by_kind) std::cout << fmt::format(" {} {}", kind, n);
   std::cout << "\nRSS during the flood, kB:";
