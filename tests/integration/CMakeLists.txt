@@ -60,34 +60,30 @@ gtest_discover_tests(granflow_daemon_systemd_tests DISCOVERY_MODE PRE_TEST
 gtest_discover_tests(granflow_daemon_timing_tests DISCOVERY_MODE PRE_TEST
   PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE LABELS "integration;dds")
 
-# The command path under attack (issue 13): a hostile flood through real DDS
-# to a recording granflowd. 5000 commands here; the 1e5 run on demand
-# (GRANFLOW_FUZZ_COMMANDS, the file's head). Serially: it loads both cores.
-add_executable(granflow_command_fuzz_tests command_fuzz_test.cc)
-target_compile_definitions(granflow_command_fuzz_tests PRIVATE
-  GRANFLOWD_BIN="$<TARGET_FILE:granflowd>"
-  GRANFLOW_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-target_link_libraries(granflow_command_fuzz_tests PRIVATE granflow_dds granflow_test_support GTest::gtest_main)
-add_dependencies(granflow_command_fuzz_tests granflowd)
-set_target_properties(granflow_command_fuzz_tests PROPERTIES
-  CROSSCOMPILING_EMULATOR ${CMAKE_SOURCE_DIR}/deploy/netns-launch)
-gtest_discover_tests(granflow_command_fuzz_tests DISCOVERY_MODE PRE_TEST
-  PROPERTIES TIMEOUT 180 RUN_SERIAL TRUE LABELS "integration;dds")
+# A test binary that runs granflowd and granctl as child processes, in a
+# private network namespace (deploy/netns-launch), serially (issue 13's
+# tests: they load both cores or bind fixed loopback ports).
+function(granflow_serial_daemon_tests name source timeout)
+  add_executable(${name} ${source})
+  target_compile_definitions(${name} PRIVATE
+    GRANFLOWD_BIN="$<TARGET_FILE:granflowd>"
+    GRANCTL_BIN="$<TARGET_FILE:granctl>"
+    GRANFLOW_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  target_link_libraries(${name} PRIVATE ${ARGN} granflow_test_support GTest::gtest_main)
+  add_dependencies(${name} granflowd granctl)
+  set_target_properties(${name} PROPERTIES CROSSCOMPILING_EMULATOR ${CMAKE_SOURCE_DIR}/deploy/netns-launch)
+  gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST
+    PROPERTIES TIMEOUT ${timeout} RUN_SERIAL TRUE LABELS "integration;dds")
+endfunction()
 
+# The command path under attack: a hostile flood through real DDS to a
+# recording granflowd. 5000 commands here; the 1e5 run on demand
+# (GRANFLOW_FUZZ_COMMANDS, the file's head).
+granflow_serial_daemon_tests(granflow_command_fuzz_tests command_fuzz_test.cc 180 granflow_dds)
 # granflowd --metrics scraped by the real Prometheus server (Debian's
-# prometheus), a granctl command counted. Serially: fixed loopback ports.
-add_executable(granflow_daemon_metrics_tests daemon_metrics_test.cc)
-target_compile_definitions(granflow_daemon_metrics_tests PRIVATE
-  GRANFLOWD_BIN="$<TARGET_FILE:granflowd>"
-  GRANCTL_BIN="$<TARGET_FILE:granctl>"
-  GRANFLOW_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-target_link_libraries(granflow_daemon_metrics_tests PRIVATE granflow_test_support PkgConfig::CPP_HTTPLIB
-  nlohmann_json::nlohmann_json fmt::fmt GTest::gtest_main)
-add_dependencies(granflow_daemon_metrics_tests granflowd granctl)
-set_target_properties(granflow_daemon_metrics_tests PROPERTIES
-  CROSSCOMPILING_EMULATOR ${CMAKE_SOURCE_DIR}/deploy/netns-launch)
-gtest_discover_tests(granflow_daemon_metrics_tests DISCOVERY_MODE PRE_TEST
-  PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE LABELS "integration;dds")
+# prometheus), a granctl command counted.
+granflow_serial_daemon_tests(granflow_daemon_metrics_tests daemon_metrics_test.cc 120
+  PkgConfig::CPP_HTTPLIB nlohmann_json::nlohmann_json fmt::fmt)
 
 # granflowd restored from a checkpoint that `granflow run` wrote (issue 6).
 add_executable(granflow_daemon_checkpoint_tests daemon_checkpoint_test.cc)
