@@ -7,6 +7,8 @@
 #include <exception>
 #include <filesystem>
 
+#include <stdexcept>
+
 #include <fmt/format.h>
 
 #include "cli/logging.hh"
@@ -179,6 +181,11 @@ void SessionRecorder::record_state(const granflow::BoundaryState& s) {
   push(r, false);
 }
 
+std::string SessionRecorder::current_path() const {
+  std::lock_guard lock(mutex_);
+  return current_path_;
+}
+
 std::string SessionRecorder::description() const {
   std::lock_guard lock(mutex_);
   return failure_.empty() ? "recording " + current_path_ : "failed: " + failure_;
@@ -211,8 +218,16 @@ void SessionRecorder::fail(const std::string& cause) {
 bool SessionRecorder::ensure_open() {
   if (failed()) return false;
   if (!part_pending_) return true;
+  // Never over an existing file: a daemon restarted with the same --record
+  // (systemd) goes on with the next free part; the directory is made if missing.
+  std::error_code ec;
+  while (std::filesystem::exists(recording_part_path(options_.path, part_), ec)) ++part_;
   const std::string path = recording_part_path(options_.path, part_);
   try {
+    if (const auto dir = std::filesystem::path(path).parent_path(); !dir.empty()) {
+      std::filesystem::create_directories(dir, ec);
+      if (ec) throw std::runtime_error(fmt::format("{}: cannot create its directory: {}", path, ec.message()));
+    }
     RecordingInfo info = info_;
     info.part = part_;
     info.previous = part_ == 0 ? "" : file_name(recording_part_path(options_.path, part_ - 1));

@@ -17,6 +17,8 @@ target_compile_definitions(granflow_integration_tests PRIVATE
   PVPYTHON="${PVPYTHON_EXECUTABLE}")
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
+pkg_check_modules(CPP_HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
+find_package(nlohmann_json REQUIRED)
 target_link_libraries(granflow_integration_tests PRIVATE granflow_cli granflow_io granflow_test_support
   GTest::gtest_main PkgConfig::CAIRO)
 add_dependencies(granflow_integration_tests granflow)
@@ -38,7 +40,7 @@ gtest_discover_tests(granflow_dds_tests DISCOVERY_MODE PRE_TEST PROPERTIES TIMEO
 # granflowd with an in-test client (daemon_client.hh): commands, late joiners,
 # units, failure; and, serially (they time things), pacing, signals, idle CPU
 # and stale shared memory. Each in a private network namespace.
-foreach(suite commands timing recording)
+foreach(suite commands timing recording systemd)
   add_executable(granflow_daemon_${suite}_tests daemon_${suite}_test.cc)
   target_compile_definitions(granflow_daemon_${suite}_tests PRIVATE
     GRANFLOWD_BIN="$<TARGET_FILE:granflowd>"
@@ -52,8 +54,36 @@ gtest_discover_tests(granflow_daemon_commands_tests DISCOVERY_MODE PRE_TEST
   PROPERTIES TIMEOUT 120 LABELS "integration;dds")
 gtest_discover_tests(granflow_daemon_recording_tests DISCOVERY_MODE PRE_TEST
   PROPERTIES TIMEOUT 120 LABELS "integration;dds")
+# systemd: the unit file (systemd-analyze), sd_notify and the watchdog (it times pings: serially), --restore-latest.
+gtest_discover_tests(granflow_daemon_systemd_tests DISCOVERY_MODE PRE_TEST
+  PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE LABELS "integration;dds")
 gtest_discover_tests(granflow_daemon_timing_tests DISCOVERY_MODE PRE_TEST
   PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE LABELS "integration;dds")
+
+# A test binary that runs granflowd and granctl as child processes, in a
+# private network namespace (deploy/netns-launch), serially (issue 13's
+# tests: they load both cores or bind fixed loopback ports).
+function(granflow_serial_daemon_tests name source timeout)
+  add_executable(${name} ${source})
+  target_compile_definitions(${name} PRIVATE
+    GRANFLOWD_BIN="$<TARGET_FILE:granflowd>"
+    GRANCTL_BIN="$<TARGET_FILE:granctl>"
+    GRANFLOW_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  target_link_libraries(${name} PRIVATE ${ARGN} granflow_test_support GTest::gtest_main)
+  add_dependencies(${name} granflowd granctl)
+  set_target_properties(${name} PROPERTIES CROSSCOMPILING_EMULATOR ${CMAKE_SOURCE_DIR}/deploy/netns-launch)
+  gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST
+    PROPERTIES TIMEOUT ${timeout} RUN_SERIAL TRUE LABELS "integration;dds")
+endfunction()
+
+# The command path under attack: a hostile flood through real DDS to a
+# recording granflowd. 5000 commands here; the 1e5 run on demand
+# (GRANFLOW_FUZZ_COMMANDS, the file's head).
+granflow_serial_daemon_tests(granflow_command_fuzz_tests command_fuzz_test.cc 180 granflow_dds)
+# granflowd --metrics scraped by the real Prometheus server (Debian's
+# prometheus), a granctl command counted.
+granflow_serial_daemon_tests(granflow_daemon_metrics_tests daemon_metrics_test.cc 120
+  PkgConfig::CPP_HTTPLIB nlohmann_json::nlohmann_json fmt::fmt)
 
 # granflowd restored from a checkpoint that `granflow run` wrote (issue 6).
 add_executable(granflow_daemon_checkpoint_tests daemon_checkpoint_test.cc)
@@ -123,8 +153,6 @@ gtest_discover_tests(granreplay_tests DISCOVERY_MODE PRE_TEST
 # granview's HTTP side: granview as a child process, an HTTP client and a fake
 # daemon in the test (hostile requests, --read-only, decimation, a stalled
 # stream, command acks). In a private network namespace.
-find_package(PkgConfig REQUIRED)
-pkg_check_modules(CPP_HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 add_executable(granview_server_tests granview_server_test.cc)
 target_compile_definitions(granview_server_tests PRIVATE GRANVIEW_BIN="$<TARGET_FILE:granview>")
 target_link_libraries(granview_server_tests PRIVATE granflow_dds granflow_test_support PkgConfig::CPP_HTTPLIB
