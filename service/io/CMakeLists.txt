@@ -13,6 +13,7 @@ add_library(granflow_io STATIC
   session_reader.cc
   xdmf_sidecar.cc
   checkpoint_file.cc
+  write_journal.cc
   dem_reference.cc
   dem_comparison.cc)
 target_include_directories(granflow_io PUBLIC ${CMAKE_SOURCE_DIR}/service)

@@ -3,6 +3,7 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <cerrno>
 #include <cstring>
 #include <ctime>
@@ -13,6 +14,7 @@
 #include <fmt/format.h>
 
 #include "io/hdf5_errors.hh"
+#include "io/write_journal.hh"
 #include "model/errors.hh"
 
 namespace granflow {
@@ -298,6 +300,9 @@ std::uintmax_t write_checkpoint(const std::string& path, const Checkpoint& check
   const fs::path target(path);
   const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
   const std::string tmp = (dir / (target.filename().string() + ".tmp-" + std::to_string(getpid()))).string();
+  static std::atomic<long> written{0};
+  const long number = ++written;
+  write_journal::begin("checkpoint", number, path);
   try {
     hdf5_guard(tmp, "cannot write the checkpoint", [&] {
       write_file(tmp, checkpoint);
@@ -308,6 +313,7 @@ std::uintmax_t write_checkpoint(const std::string& path, const Checkpoint& check
     fs::rename(tmp, target, ec);
     if (ec) throw OutputError(fmt::format("{}: cannot rename {} to it: {}", path, tmp, ec.message()));
     sync_path(dir.string(), true);
+    write_journal::end("checkpoint", number, path);
   } catch (...) {
     std::error_code ignored;
     fs::remove(tmp, ignored);

@@ -7,9 +7,11 @@
 // Writing is atomic: the file is written under a temporary name in the same
 // directory, synced, then renamed over the final name, so a process killed
 // mid-write never leaves a broken checkpoint under that name (at most a
-// "*.tmp-<pid>" file). Reading checks everything before anything runs: a file
-// that is not HDF5, not a checkpoint, of another format version, truncated, or
-// whose arrays do not fit its scene is a DataError naming the file and the cause.
+// "*.tmp-<pid>" file); with GRANFLOW_WRITE_JOURNAL set, each write is
+// journalled before it starts and after the rename (io/write_journal.hh).
+// Reading checks everything before anything runs: a file that is not HDF5,
+// not a checkpoint, of another format version, truncated, or whose arrays do
+// not fit its scene is a DataError naming the file and the cause.
 #pragma once
 
 #include <cstdint>

@@ -11,6 +11,7 @@
 #include <H5Cpp.h>
 
 #include "io/hdf5_errors.hh"
+#include "io/write_journal.hh"
 #include "model/verify.hh"
 
 namespace granflow {
@@ -361,6 +362,7 @@ void SessionWriter::append_frame_with(const FrameView& frame, const double* wall
   VERIFY(frame.phi.size() == n && frame.surface.size() == n && frame.velocity.size() == 3 * n &&
              frame.stress.size() == 6 * n,
          "frame field sizes do not match the session grid");
+  write_journal::begin("frame", m.frames + 1, m.path);
   hdf5_guard(m.path, "cannot append a frame", [&] {
     const hsize_t i = m.frames;
     // Fields are converted to float32 here, in one reused buffer (HDF5's own
@@ -389,6 +391,7 @@ void SessionWriter::append_frame_with(const FrameView& frame, const double* wall
     m.file.flush(H5F_SCOPE_GLOBAL);
   });
   ++m.frames;
+  write_journal::end("frame", m.frames, m.path);
 }
 
 void SessionWriter::append_particles(double time, int64_t step, const Particles& p) {
@@ -397,6 +400,7 @@ void SessionWriter::append_particles(double time, int64_t step, const Particles&
   VERIFY(m.has_particles, "append_particles() on a session without particles");
   const size_t n = p.size(), nmax = static_cast<size_t>(m.max_particles);
   VERIFY(n <= nmax, "more particles than the session's max_particles");
+  write_journal::begin("snapshot", m.snapshots + 1, m.path);
   hdf5_guard(m.path, "cannot append a particle snapshot", [&] {
     const hsize_t s = m.snapshots;
     const float nan = std::numeric_limits<float>::quiet_NaN();
@@ -419,6 +423,7 @@ void SessionWriter::append_particles(double time, int64_t step, const Particles&
     m.file.flush(H5F_SCOPE_GLOBAL);
   });
   ++m.snapshots;
+  write_journal::end("snapshot", m.snapshots, m.path);
 }
 
 void SessionWriter::append(const CommandRecord& row) {

@@ -17,7 +17,9 @@
 // frame per chunk and deflate-compressed (with shuffle); time and step in chunks
 // of 1024 frames. append() writes the fields first and time/step last, then
 // flushes the file, so a writer killed at any moment leaves a readable file whose
-// /frames/time length counts the complete frames.
+// /frames/time length counts the complete frames. With GRANFLOW_WRITE_JOURNAL
+// set, each frame and snapshot write is journalled before and after
+// (io/write_journal.hh), for the kill tests.
 //
 // Coupled runs (a ParticleRecording given) add, per frame,
 //   /frames/discharged   [T]  int64, cumulative count out through the orifice

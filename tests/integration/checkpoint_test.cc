@@ -11,7 +11,8 @@
 // again in this process: a restore into the model of this process continues
 // like the process runs. Then bad checkpoints (exit 65), a --set that changes
 // the scene on restore (exit 64), and checkpoints written while a run is
-// SIGKILLed (every file under a final name restores).
+// SIGKILLed at seeded random moments, some mid-write (every file under a
+// final name restores, a partial one only under its temporary name).
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -25,6 +26,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <random>
 #include <thread>
 
 #include "cli/boundary_schedule.hh"
@@ -33,9 +35,11 @@
 #include "integration/run_binaries.hh"
 #include "io/checkpoint_file.hh"
 #include "io/scene_file.hh"
+#include "io/write_journal.hh"
 #include "support/child_process.hh"
 #include "support/h5_contents.hh"
 #include "support/temp_dir.hh"
+#include "support/write_journal_reader.hh"
 
 namespace granflow {
 namespace {
@@ -320,34 +324,73 @@ TEST(Checkpoint, BadCheckpointsExit65WithAClearMessage) {
 }
 
 TEST(Checkpoint, KilledWhileWritingLeavesNoBrokenCheckpoint) {
-  // silo_w40 (14,784 particles, ~0.6 MB per checkpoint) with a checkpoint at
-  // every step, SIGKILLed after a while: a kill lands mid-write often; every
-  // file under a final name must restore, only "*.tmp-<pid>" may be partial.
-  test::TempDir tmp;
-  const std::string dir = tmp.file("ckpt");
-  test::ChildProcess run({GRANFLOW_BIN, "run", kW40, "--duration", "50", "--checkpoint-every", "0.001",
-                          "--checkpoint-dir", dir, "-q"});
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
-  while (checkpoints_in(dir).size() < 3 && std::chrono::steady_clock::now() < deadline)
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  std::this_thread::sleep_for(std::chrono::milliseconds(137));
-  run.signal(SIGKILL);
-  EXPECT_EQ(run.wait_for(10), 128 + SIGKILL);
-  const auto files = checkpoints_in(dir);
-  ASSERT_GE(files.size(), 3u) << run.err();
-  long partial = 0;
-  for (const auto& e : fs::directory_iterator(dir))
-    if (e.path().filename().string().find(".tmp-") != std::string::npos) ++partial;
-  for (const std::string& f : files) {
-    SCOPED_TRACE(f);
-    EXPECT_NO_THROW(read_checkpoint(f));
+  // kKills runs of silo_w40 (14,784 particles, ~0.7 MB per checkpoint) with a
+  // checkpoint at every step, each SIGKILLed at a seeded random moment: the
+  // writer journals each checkpoint before it starts and after the rename
+  // (GRANFLOW_WRITE_JOURNAL, io/write_journal.hh), so the test knows whether
+  // the kill landed mid-write. Every file under a final name must restore;
+  // the one being written is at most a "*.tmp-<pid>" file (or, killed after
+  // its rename, complete under its name); the newest one continues a run.
+  constexpr int kKills = 5;
+  std::mt19937 random(1217);
+  std::uniform_real_distribution<double> moment(0.0, 0.5);  // s after the second checkpoint
+  int mid_write = 0;
+  for (int kill = 0; kill < kKills; ++kill) {
+    SCOPED_TRACE(kill);
+    const double delay = moment(random);
+    test::TempDir tmp;
+    const std::string dir = tmp.file("ckpt"), journal_path = tmp.file("journal");
+    test::ChildProcess run({GRANFLOW_BIN, "run", kW40, "--duration", "50", "--checkpoint-every", "0.001",
+                            "--checkpoint-dir", dir, "-q"},
+                           {std::string(write_journal::kEnvironmentVariable) + "=" + journal_path});
+    ASSERT_TRUE(test::wait_for_journal(journal_path, false, "checkpoint", 2, 60)) << run.err();
+    std::this_thread::sleep_for(std::chrono::duration<double>(delay));
+    run.signal(SIGKILL);
+    const std::optional<int> exit = run.wait_for(10);
+    ASSERT_TRUE(exit) << "still running after SIGKILL";
+    EXPECT_EQ(*exit, 128 + SIGKILL) << "the run ended by itself, not by the kill\n" << run.err();
+
+    const auto journal = test::read_write_journal(journal_path);
+    const test::JournalLine* last = journal.last("checkpoint");
+    ASSERT_TRUE(last);
+    const bool in_progress = last->begin;
+    mid_write += in_progress;
+    // Every checkpoint reported written is under its final name.
+    for (const auto& line : journal.lines) {
+      if (line.begin) continue;
+      EXPECT_TRUE(fs::exists(line.path)) << line.path << " reported written, not there";
+    }
+    // Under a final name: only what was begun, and every one reads and checks whole.
+    const auto files = checkpoints_in(dir);
+    EXPECT_LE(long(files.size()), journal.begun("checkpoint"));
+    EXPECT_GE(long(files.size()), journal.ended("checkpoint"));
+    for (const std::string& f : files) {
+      SCOPED_TRACE(f);
+      EXPECT_NO_THROW(read_checkpoint(f));
+    }
+    // A partial file only under the temporary name, and only for the write in progress.
+    std::vector<std::string> partial;
+    for (const auto& e : fs::directory_iterator(dir))
+      if (e.path().filename().string().find(".tmp-") != std::string::npos) partial.push_back(e.path().string());
+    if (in_progress) {
+      EXPECT_LE(partial.size(), 1u);
+      for (const std::string& p : partial)
+        EXPECT_EQ(p, last->path + ".tmp-" + std::to_string(run.pid())) << "a temp file not of the write in progress";
+    } else {
+      EXPECT_TRUE(partial.empty()) << partial.front() << " left between writes";
+    }
+    // The newest under a final name continues (a real restore, a few steps).
+    ASSERT_FALSE(files.empty());
+    const Checkpoint newest = read_checkpoint(files.back());
+    const double t = newest.state.continuum.fields.time;
+    auto r = granflow({"run", "--restore", files.back(), "--duration", std::to_string(t + 0.02), "-q"});
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    std::cout << "kill " << kill << " at " << delay << " s after the second checkpoint: " << files.size()
+              << " checkpoints under their names (" << journal.ended("checkpoint") << " reported written), "
+              << partial.size() << " temp file(s); " << (in_progress ? "mid-write" : "between writes") << "\n";
   }
-  // The newest one continues (a real restore, a few steps).
-  const Checkpoint last = read_checkpoint(files.back());
-  const double t = last.state.continuum.fields.time;
-  auto r = granflow({"run", "--restore", files.back(), "--duration", std::to_string(t + 0.05), "-q"});
-  EXPECT_EQ(r.exit_code, 0) << r.err;
-  std::cout << files.size() << " checkpoints written, " << partial << " partial temp file(s) left by the kill\n";
+  std::cout << kKills << " kills, " << mid_write << " mid-write\n";
+  EXPECT_GT(mid_write, 0) << "no kill landed while a checkpoint was being written";
 }
 
 }  // namespace

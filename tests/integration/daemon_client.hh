@@ -27,13 +27,14 @@ namespace fdds = eprosima::fastdds::dds;
 using Clock = std::chrono::steady_clock;
 
 /// granflowd on `scene` (a path relative to the source tree) for `unit` on
-/// `domain`, with `extra` arguments.
+/// `domain`, with `extra` arguments and `env` ("NAME=value") in its environment.
 inline std::unique_ptr<ChildProcess> start_daemon(int domain, const std::string& unit, const std::string& scene,
-                                                  const std::vector<std::string>& extra = {}) {
+                                                  const std::vector<std::string>& extra = {},
+                                                  const std::vector<std::string>& env = {}) {
   std::vector<std::string> argv{GRANFLOWD_BIN, "--scene", std::string(GRANFLOW_SOURCE_DIR) + "/" + scene,
                                 "--unit", unit, "--domain", std::to_string(domain)};
   argv.insert(argv.end(), extra.begin(), extra.end());
-  return std::make_unique<ChildProcess>(argv);
+  return std::make_unique<ChildProcess>(argv, env);
 }
 
 /// Takes every valid sample of `reader`, the last one into `last`; true if any.

@@ -2,8 +2,10 @@
 // the session holds every command's fate in /commands, the Status and
 // BoundaryState streams in /status and /state; a SWMR reader follows the
 // file while the daemon writes it; rollover makes -001, -002 files that each
-// open on their own; SIGKILL mid-recording loses at most the frames in flight
-// and leaves a file that opens after the documented repair (h5clear -s --increment);
+// open on their own; 20 SIGKILLs at seeded random moments (some mid-write, as
+// the writer's journal shows) each lose at most the frames in flight, never
+// one reported flushed, and leave a file that opens after the documented
+// repair (h5clear -s --increment);
 // an unwritable path and a file-size limit stop the recording (reported in
 // Status, logged once) but not the daemon, and keep what was written. Real
 // processes in a private network namespace (deploy/netns-launch).
@@ -19,15 +21,19 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <random>
 #include <regex>
+#include <thread>
 
 #include <fmt/format.h>
 
 #include "integration/daemon_client.hh"
 #include "support/dds_domains.hh"
+#include "io/write_journal.hh"
 #include "support/h5_read.hh"
 #include "support/process.hh"
 #include "support/temp_dir.hh"
+#include "support/write_journal_reader.hh"
 
 using granflow::test::DaemonClient;
 using granflow::test::start_daemon;
@@ -85,7 +91,9 @@ void expect_complete_frames(const H5::H5File& f, size_t frames) {
     const size_t per_frame = v.size() / granflow::test::dims(ds)[0];
     for (size_t i = 0; i < frames * per_frame; ++i) {
       ASSERT_TRUE(std::isfinite(v[i])) << name << " frame " << i / per_frame;
-      if (std::string(name) == "phi") ASSERT_TRUE(v[i] >= 0 && v[i] <= 1) << "frame " << i / per_frame << ": " << v[i];
+      if (std::string(name) == "phi") {
+        ASSERT_TRUE(v[i] >= 0 && v[i] <= 1) << "frame " << i / per_frame << ": " << v[i];
+      }
     }
     if (std::string(name) == "phi") {
       // Not all-zero frames: the pile is there.
@@ -275,50 +283,94 @@ TEST(DaemonRecording, RolloverAndResetMakeNumberedPartsThatOpenAlone) {
   EXPECT_TRUE(saw_reset);
 }
 
-TEST(DaemonRecording, SigkillLosesAtMostTheFramesInFlight) {
+TEST(DaemonRecording, SigkillAtRandomMomentsKeepsEveryFlushedFrame) {
+  // kKills SIGKILLs, each at a seeded random moment of a recording: the
+  // coupled silo at --pace max recording a frame at every step (--record-hz
+  // 1000 is faster than the steps) and a particle snapshot every 0.05 tau, so
+  // the writer thread is busy much of the time and many kills land inside a
+  // frame's or a snapshot's write. The writer journals each write before and
+  // after (GRANFLOW_WRITE_JOURNAL, io/write_journal.hh): after each kill the
+  // journal says what was reported on disk and whether a write was in progress.
+  // Even kills land anywhere: a random 0..0.8 s after the first frame is on
+  // disk. Odd kills are aimed at a write (a frame write takes ~1 ms, a small
+  // part of the time): a random 0..1.5 ms after the journal shows a random
+  // frame's write beginning (the test wakes on it through inotify).
+  constexpr int kKills = 20;
   const int domain = granflow::test::dds_domain::recording_sigkill;
-  for (int round = 0; round < 3; ++round) {
-    SCOPED_TRACE(round);
+  std::mt19937 random(20261217);  // the moments are the same every run (the writer's timing is not)
+  std::uniform_real_distribution<double> anywhere(0.0, 0.8);  // s after the first frame on disk
+  std::uniform_int_distribution<long> aimed_frame(2, 60);
+  std::uniform_real_distribution<double> aimed_delay(0.0, 1.5e-3);  // s after its "begin"
+  int mid_frame = 0, mid_snapshot = 0;
+  long frames_total = 0, lost_total = 0;
+  for (int kill = 0; kill < kKills; ++kill) {
+    SCOPED_TRACE(kill);
+    const bool aimed = kill % 2 == 1;
+    const long target = aimed_frame(random);
+    const double delay = aimed ? aimed_delay(random) : anywhere(random);
     TempDir dir;
-    const std::string path = dir.file("killed.h5");
-    // The coupled silo (snapshots too), frames at 25 Hz: a kill lands mid-write now and then.
+    const std::string path = dir.file("killed.h5"), journal_path = dir.file("journal");
     auto daemon = start_daemon(domain, "silo", "config/tests/silo_small.toml",
-                               {"--set", "discrete.enabled=true", "--set", "container.depth=4", "--pace", "0.05",
-                                "--record", path, "--record-hz", "25", "--status-hz", "20",
-                                "--record-particles-every", "0.5", "--log-level", "debug"});
-    DaemonClient client(domain, "silo");
-    ASSERT_TRUE(client.wait_for_daemon()) << daemon->err();
-    const uint64_t want = 10 + 7 * round;
-    auto status = client.wait_status(30, [&](const granflow::Status& s) { return s.recorded_frames() >= want; });
-    ASSERT_TRUE(status) << daemon->err();
-    // Not always right after a Status: 0, 13 and 26 ms later (a 25 Hz frame takes 40 ms).
-    std::this_thread::sleep_for(std::chrono::milliseconds(13 * round));
+                               {"--set", "discrete.enabled=true", "--set", "container.depth=4", "--pace", "max",
+                                "--record", path, "--record-hz", "1000", "--status-hz", "20",
+                                "--record-particles-every", "0.05", "--log-level", "debug"},
+                               {std::string(granflow::write_journal::kEnvironmentVariable) + "=" + journal_path});
+    // The recording runs once the journal reports its first frame on disk.
+    ASSERT_TRUE(granflow::test::wait_for_journal(journal_path, false, "frame", 1, 60)) << daemon->err();
+    if (aimed) {
+      ASSERT_TRUE(granflow::test::wait_for_journal(journal_path, true, "frame", target, 30)) << daemon->err();
+    }
+    std::this_thread::sleep_for(std::chrono::duration<double>(delay));
     daemon->signal(SIGKILL);
-    ASSERT_TRUE(daemon->wait_for(10));
-    const std::string log = daemon->err();
-    const long flushed_logged = last_number_after(log, "recorded frame");
-    const long handed = last_number_after(log, "handed frame");
+    const std::optional<int> exit = daemon->wait_for(10);
+    ASSERT_TRUE(exit) << "still running after SIGKILL";
+    EXPECT_EQ(*exit, 128 + SIGKILL) << "the daemon ended by itself, not by the kill\n" << daemon->err();
+    const auto journal = granflow::test::read_write_journal(journal_path);
+    ASSERT_FALSE(journal.lines.empty());
+    const long flushed = journal.ended("frame"), begun = journal.begun("frame");
+    const bool in_frame = journal.lines.back().begin && journal.lines.back().kind == "frame";
+    const bool in_snapshot = journal.lines.back().begin && journal.lines.back().kind == "snapshot";
+    mid_frame += in_frame;
+    mid_snapshot += in_snapshot;
+    for (const auto& line : journal.lines) EXPECT_EQ(line.path, path);
 
     // A normal open fails while the SWMR-write flag is set; the documented repair clears it.
     const auto repair = h5clear(path);
-  ASSERT_EQ(repair.exit_code, 0) << repair.out << repair.err;
+    ASSERT_EQ(repair.exit_code, 0) << repair.out << repair.err;
     H5::H5File f(path, H5F_ACC_RDONLY);
-    const size_t frames = granflow::test::dims(f.openDataSet("/frames/time"))[0];
-    EXPECT_GE(frames, status->recorded_frames()) << "fewer frames than Status reported flushed";
-    EXPECT_GE(long(frames), flushed_logged) << "fewer frames than the log reported flushed";
-    EXPECT_LE(long(frames), handed);
-    // In flight at most: the one being written and the one waiting (SessionRecorder::kMaxPendingFrames).
-    EXPECT_LE(handed - long(frames), 2);
-    expect_complete_frames(f, frames);
-    const size_t snapshots = granflow::test::dims(f.openDataSet("/particles/all/position/time"))[0];
+    const long frames = long(granflow::test::dims(f.openDataSet("/frames/time"))[0]);
+    // Every frame reported on disk is there, complete; none that was never begun.
+    EXPECT_GE(frames, flushed) << "fewer frames than the writer reported flushed";
+    EXPECT_LE(frames, begun);
+    if (in_frame) {
+      EXPECT_TRUE(frames == begun || frames == begun - 1) << frames << " frames, writing " << begun;
+    }
+    expect_complete_frames(f, size_t(frames));
+    const long snapshots = long(granflow::test::dims(f.openDataSet("/particles/all/position/time"))[0]);
+    EXPECT_GE(snapshots, journal.ended("snapshot"));
+    EXPECT_LE(snapshots, journal.begun("snapshot"));
+    const auto snap_time = granflow::test::read_all(f.openDataSet("/particles/all/position/time"));
     const auto ids = granflow::test::read_all(f.openDataSet("/particles/all/id/value"));
-    ASSERT_GE(ids.size() / std::max<size_t>(1, granflow::test::dims(f.openDataSet("/particles/all/id/value"))[0]), 1u);
-    EXPECT_GE(snapshots, 1u);
-    std::printf("SIGKILL round %d: %ld frames handed to the writer, %ld logged flushed, %zu in the file "
-                "(Status said %llu): lost %ld\n",
-                round, handed, flushed_logged, frames, (unsigned long long)status->recorded_frames(),
-                handed - long(frames));
+    ASSERT_GE(ids.size(), size_t(snapshots));
+    for (long k = 0; k < snapshots; ++k) {
+      const size_t per = ids.size() / std::max<size_t>(1, granflow::test::dims(f.openDataSet("/particles/all/id/value"))[0]);
+      EXPECT_GE(ids[k * per], 0) << "snapshot " << k << " has no first particle";
+      EXPECT_TRUE(std::isfinite(snap_time[k]));
+    }
+    // In flight at most: the one being written and the one waiting (SessionRecorder::kMaxPendingFrames).
+    const long handed = last_number_after(daemon->err(), "handed frame");
+    EXPECT_LE(handed - frames, 2) << handed << " frames handed to the writer";
+    frames_total += frames;
+    lost_total += std::max(0L, handed - frames);
+    const std::string when = aimed ? fmt::format("{:.3f} ms after frame {} began", 1e3 * delay, target)
+                                   : fmt::format("{:.3f} s after the first frame", delay);
+    std::printf("kill %2d %s: %ld frames on disk (%ld reported flushed, %ld begun, %ld handed), %ld snapshots; %s\n",
+                kill, when.c_str(), frames, flushed, begun, handed, snapshots,
+                in_frame ? "mid-frame" : in_snapshot ? "mid-snapshot" : "between writes");
   }
+  std::printf("%d kills: %d mid-frame, %d mid-snapshot, %d between writes; %ld frames on disk, %ld handed but lost\n",
+              kKills, mid_frame, mid_snapshot, kKills - mid_frame - mid_snapshot, frames_total, lost_total);
+  EXPECT_GT(mid_frame + mid_snapshot, 0) << "no kill landed while a frame or snapshot was being written";
 }
 
 TEST(DaemonRecording, UnwritablePathIsReportedAndTheDaemonServesOn) {

@@ -16,7 +16,8 @@ namespace granflow::test {
 class ChildProcess {
  public:
   /// Starts argv[0] (a path) with arguments argv[1..]; stdin is /dev/null.
-  explicit ChildProcess(const std::vector<std::string>& argv);
+  /// `env`: "NAME=value" entries added to (or replacing in) this process's environment.
+  explicit ChildProcess(const std::vector<std::string>& argv, const std::vector<std::string>& env = {});
   /// Kills (SIGKILL) and reaps the child if it is still running.
   ~ChildProcess();
   ChildProcess(const ChildProcess&) = delete;
