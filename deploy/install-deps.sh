@@ -18,7 +18,7 @@ packages=(
   paraview python3-paraview python3-h5py   # tests: ParaView's XDMF readers load the session sidecar (~130 MB download, ~700 MB installed)
   libcpp-httplib-dev nlohmann-json3-dev   # granview (HTTP server, command JSON)
   chromium chromium-driver python3-selenium   # tests only: granview's browser test (~77 s to install)
-  python3-matplotlib lammps   # benchmarks only: tests/bench/sweep_runtime_error.py (plot; --lammps)
+  python3-matplotlib lammps   # benchmarks: tests/bench/sweep_runtime_error.py (plot; --lammps); the browser test's reference viridis
 )
 
 missing=()

@@ -138,12 +138,17 @@ gtest_discover_tests(granview_server_tests DISCOVERY_MODE PRE_TEST PROPERTIES TI
 # (python3-selenium, chromedriver) against granview and a live granflowd, all
 # inside one private network namespace (the script starts them). Saves
 # build/test-artifacts/granview.png. Domain 194 (tests/support/dds_domains.hh).
+# dds_frame_dump is the test's own reader of the FieldFrames the daemon
+# publishes (the values the page's pixels are checked against).
+add_executable(dds_frame_dump ${CMAKE_SOURCE_DIR}/tests/support/dds_frame_dump.cc)
+target_link_libraries(dds_frame_dump PRIVATE granflow_dds fmt::fmt)
 set(GRANVIEW_BROWSER_PYTHON /usr/bin/python3 CACHE FILEPATH
   "Python that has selenium (Debian's python3-selenium) for the granview browser test")
 add_test(NAME granview_browser
   COMMAND ${CMAKE_SOURCE_DIR}/deploy/netns-launch ${GRANVIEW_BROWSER_PYTHON}
           ${CMAKE_CURRENT_SOURCE_DIR}/granview_browser_test.py
           --granview $<TARGET_FILE:granview> --granflowd $<TARGET_FILE:granflowd> --granctl $<TARGET_FILE:granctl>
+          --frame-dump $<TARGET_FILE:dds_frame_dump>
           --scene ${CMAKE_SOURCE_DIR}/config/tests/silo_small.toml --domain 194
           --artifacts ${CMAKE_BINARY_DIR}/test-artifacts)
 set_tests_properties(granview_browser PROPERTIES TIMEOUT 180 RUN_SERIAL TRUE LABELS "integration;dds;browser")

@@ -9,12 +9,17 @@ NETNS_STRICT=1 sees no packet leave.
 Checks: the page draws heat maps that change between frames (canvas pixels
 read with JS); clicking "Close orifice" closes it on DDS (granctl state) and
 the page shows the acknowledgement; a command the daemon rejects shows its
-reason; the page measures the frames it draws per second; a --read-only
-granview has no controls and answers a forged command with 403. Saves a
-screenshot to ARTIFACTS/granview.png.
+reason; the page measures the frames it draws per second; with the silo
+paused, the pixel at the centre of every cell of the phi, speed and pressure
+maps has matplotlib's viridis colour of the value the daemon published for
+that cell (read over DDS by the test's own dds_frame_dump, the slice computed
+here from the raw arrays); a --read-only granview has no controls and
+answers a forged command with 403. Saves a screenshot to
+ARTIFACTS/granview.png.
 
   deploy/netns-launch python3 tests/integration/granview_browser_test.py \
     --granview build/bin/granview --granflowd build/bin/granflowd --granctl build/bin/granctl \
+    --frame-dump build/bin/dds_frame_dump \
     --scene config/tests/silo_small.toml --domain 194 --artifacts build/test-artifacts
 Extra: --daemon-arg=... (repeatable) adds granflowd options; --measure S
 samples the page's frame rate and granview's CPU for S seconds and prints them.
@@ -126,6 +131,120 @@ def canvas_digest(driver, canvas_id):
         return h;""", canvas_id)
 
 
+def viridis_reference():
+    """The colour map the page must draw: matplotlib's viridis (its 256-entry
+    table, linear between entries), t in [0, 1] -> RGB 0..255."""
+    from matplotlib import colormaps  # Debian's python3-matplotlib
+    table = colormaps["viridis"].colors
+
+    def colour(t):
+        x = min(max(t, 0.0), 1.0) * (len(table) - 1)
+        i = min(int(x), len(table) - 2)
+        f = x - i
+        return [255 * (table[i][c] + f * (table[i + 1][c] - table[i][c])) for c in range(3)]
+    return colour
+
+
+EMPTY_RGB = [40, 40, 48]  # the page's colour for an empty cell (NaN)
+EMPTY_PHI = 0.05          # y-mean phi below which speed and pressure are not drawn (docs/granview.md)
+COLOUR_TOLERANCE = 4      # of 255 per channel: the page's 33-stop table is within 2 of the full map
+
+
+def published_slices(frame):
+    """phi, speed and pressure on the x-z plane (y-averaged, [k][i], None =
+    empty) from a FieldFrame as published (dds_frame_dump's JSON): the test's
+    own reading of docs/granview.md, not the server's code."""
+    nx, ny, nz = frame["nx"], frame["ny"], frame["nz"]
+    phi, vel, sig = frame["phi"], frame["velocity"], frame["stress"]
+    out = {"phi": [], "speed": [], "pressure": []}
+    for k in range(nz):
+        rows = {key: [] for key in out}
+        for i in range(nx):
+            cells = [(k * ny + j) * nx + i for j in range(ny)]
+            p = sum(phi[c] for c in cells) / ny
+            speed = sum((vel[3 * c] ** 2 + vel[3 * c + 1] ** 2 + vel[3 * c + 2] ** 2) ** 0.5 for c in cells) / ny
+            pressure = sum(-(sig[6 * c] + sig[6 * c + 1] + sig[6 * c + 2]) / 3 for c in cells) / ny
+            rows["phi"].append(p)
+            rows["speed"].append(None if p < EMPTY_PHI else speed)
+            rows["pressure"].append(None if p < EMPTY_PHI else pressure)
+        for key in out:
+            out[key].append(rows[key])
+    return out
+
+
+def check_heat_map_colours(driver, dump_dir, unit="silo"):
+    """Each heat map's pixel at the centre of every cell (but where the white
+    free-surface line crosses it) has the colour viridis gives the value the
+    daemon published for that cell (phi on 0..0.7, speed and pressure on
+    0..the frame's largest), or the empty-cell grey. The daemon is paused, so
+    the page's last frame and the dump's converge on the same step."""
+    def shown():
+        return driver.execute_script(f"""
+            const p = window.granview.units[{json.dumps(unit)}];
+            if (!p || !p.frame) return null;
+            return {{step: p.frame.step, maps: p.maps, surface: Array.from(floats(p.frame.surface))}};""")
+
+    def settled():
+        a = shown()
+        if a is None or not os.path.exists(os.path.join(dump_dir, f"frame-{a['step']}.json")):
+            return None
+        time.sleep(1.0)  # longer than the bridge's poll and the page's frame interval
+        b = shown()
+        return b if b["step"] == a["step"] else None
+    page = wait_for("the page and the DDS reader to show the same (last) frame", settled, 30, interval=0.2)
+    step = page["step"]
+    with open(os.path.join(dump_dir, f"frame-{step}.json")) as f:
+        frame = json.load(f)
+    slices = published_slices(frame)
+    viridis = viridis_reference()
+    nx, nz = frame["nx"], frame["nz"]
+    summary = []
+    for key in ("phi", "speed", "pressure"):
+        geometry = page["maps"][key]
+        check(geometry["step"] == step and geometry["nx"] == nx and geometry["nz"] == nz,
+              f"the {key} map was drawn from step {step}, {nx} x {nz} cells")
+        values = slices[key]
+        if key == "phi":
+            low, high = 0.0, 0.7
+        else:
+            finite = [v for row in values for v in row if v is not None]
+            low, high = 0.0, (max(finite) if finite and max(finite) > 0 else 1e-6)
+        x0, y0, scale = geometry["x0"], geometry["y0"], geometry["scale"]
+        points, expected = [], []
+        for k in range(nz):
+            for i in range(nx):
+                px = int(x0 + (i + 0.5) * scale)
+                py = int(y0 + (nz - 1 - k + 0.5) * scale)
+                z = page["surface"][i]
+                if z is not None and z == z:  # NaN: no line in this column
+                    line_y = y0 + nz * scale - (z - frame["origin"][2]) / frame["h"] * scale
+                    if abs(line_y - (py + 0.5)) < 9:  # the 1.5 px line and its miter joins
+                        continue
+                v = values[k][i]
+                points.append([px, py, i, k, v])
+                expected.append(EMPTY_RGB if v is None else viridis((v - low) / (high - low)))
+        pixels = driver.execute_script("""
+            const c = document.getElementById(arguments[0]);
+            const d = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;
+            return arguments[1].map(([x, y]) => Array.from(d.slice((y * c.width + x) * 4, (y * c.width + x) * 4 + 4)));""",
+            f"{unit}-{key}", points)
+        worst, bad = 0.0, []
+        for (px, py, i, k, v), want, got in zip(points, expected, pixels):
+            diff = max(abs(got[c] - want[c]) for c in range(3))
+            worst = max(worst, diff)
+            if diff > COLOUR_TOLERANCE or got[3] != 255:
+                bad.append(f"cell ({i}, {k}) value {v}: drawn {got[:3]}, viridis {[round(c) for c in want]}")
+        empty = sum(1 for p in points if p[4] is None)
+        spread = len({tuple(round(c) for c in e) for e in expected})
+        summary.append(f"{key}: {len(points)} cells ({empty} empty, {spread} distinct colours), worst {worst:.1f}/255")
+        check(len(points) >= nx * nz // 2 and spread >= 5,
+              f"{key}: most cells sampled ({len(points)} of {nx * nz}) and the values spread ({spread} colours)")
+        check(not bad, f"{key} map: every sampled cell within {COLOUR_TOLERANCE}/255 of viridis"
+                       + ("" if not bad else f"; {len(bad)} off, e.g. " + "; ".join(bad[:4])))
+    print(f"heat map colours at step {step} (range speed 0..{max(v for r in slices['speed'] for v in r if v is not None):.4g}, "
+          f"pressure 0..{max(v for r in slices['pressure'] for v in r if v is not None):.4g}): " + "; ".join(summary))
+
+
 def cpu_seconds(pid):
     with open(f"/proc/{pid}/stat") as f:
         fields = f.read().rsplit(")", 1)[1].split()
@@ -144,8 +263,8 @@ def post_command(port, body, content_type="application/json"):
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    for key in ("granview", "granflowd", "granctl", "scene", "artifacts"):
-        ap.add_argument(f"--{key}", required=True)
+    for key in ("granview", "granflowd", "granctl", "frame_dump", "scene", "artifacts"):
+        ap.add_argument(f"--{key.replace('_', '-')}", dest=key, required=True)
     ap.add_argument("--domain", type=int, required=True)
     ap.add_argument("--daemon-arg", action="append", default=[])
     ap.add_argument("--measure", type=float, default=0, help="seconds of frame-rate and CPU measurement")
@@ -165,6 +284,8 @@ def main():
         env_cache = os.environ.setdefault("GRANFLOW_CACHE", os.path.join(tmp, "cache"))
         daemon = procs.start("granflowd", [args.granflowd, "--scene", args.scene, "--unit", "silo", "--domain",
                                            str(args.domain), "--pace", "max", "--status-hz", "4"] + daemon_args)
+        dump_dir = os.path.join(tmp, "frames")
+        procs.start("dds_frame_dump", [args.frame_dump, str(args.domain), "silo", dump_dir])
         port = start_granview(procs, "granview", args, ["--max-fps", str(args.max_fps)])
         print(f"granview on port {port}, granflowd pid {daemon.pid}, cache {env_cache}")
 
@@ -231,6 +352,14 @@ def main():
         shot = os.path.join(args.artifacts, "granview.png")
         driver.save_screenshot(shot)
         check(os.path.getsize(shot) > 10000, f"screenshot saved: {shot}")
+
+        # The colours: paused, the page's last frame is the last one published; its
+        # pixels against the values the test read from DDS.
+        driver.find_element(By.ID, "silo-pause").click()
+        wait_for("the pause", lambda: driver.find_element(By.ID, "silo-ack").text.startswith("accepted: pause"), 30)
+        check_heat_map_colours(driver, dump_dir)
+        driver.find_element(By.ID, "silo-resume").click()
+        wait_for("the resume", lambda: driver.find_element(By.ID, "silo-ack").text.startswith("accepted: resume"), 30)
 
         if args.measure > 0:
             gv = procs.started[1][1]

@@ -22,9 +22,14 @@ const FIELDS = [
 ];
 const HISTORY_SECONDS = 300;
 
-// Viridis, 9 stops (dark purple = low, yellow = high).
-const VIRIDIS = [[68, 1, 84], [71, 44, 122], [59, 81, 139], [44, 113, 142], [33, 144, 141],
-  [39, 173, 129], [92, 200, 99], [170, 220, 50], [253, 231, 37]];
+// Viridis (dark purple = low, yellow = high): 33 stops at t = k/32 of
+// matplotlib's 256-entry table, rounded; linear between them, within 2 of 255
+// of the full map everywhere (the browser test checks drawn pixels against it).
+const VIRIDIS = [[68, 1, 84], [71, 13, 96], [72, 24, 106], [72, 35, 116], [71, 45, 123], [69, 54, 129],
+  [66, 64, 134], [63, 73, 137], [59, 82, 139], [55, 90, 141], [51, 99, 141], [47, 106, 142], [44, 114, 142],
+  [41, 122, 142], [38, 129, 142], [35, 137, 142], [33, 144, 140], [31, 152, 139], [31, 159, 136], [33, 166, 133],
+  [40, 174, 128], [49, 181, 123], [62, 188, 116], [76, 194, 108], [93, 201, 99], [110, 206, 88], [130, 211, 76],
+  [150, 216, 63], [171, 220, 50], [192, 223, 36], [213, 226, 26], [234, 229, 26], [253, 231, 37]];
 
 function viridis(t) {
   if (!(t >= 0)) t = 0;
@@ -67,6 +72,9 @@ function niceStep(range, target) {
 
 const MARGIN = {left: 44, right: 74, top: 22, bottom: 34};
 
+// Draws one heat map; returns where its cells are on the canvas (cell (i, k)
+// covers x0 + i*scale .. +scale, y0 + (nz-1-k)*scale .. +scale, z up) and the
+// colour range, kept per panel for tests (window.granview.units[u].maps).
 function drawHeatMap(canvas, frame, field, values, surface) {
   const ctx = canvas.getContext('2d');
   const W = canvas.width, H = canvas.height;
@@ -161,6 +169,7 @@ function drawHeatMap(canvas, frame, field, values, surface) {
     const v = low + (high - low) * t / 4, py = y0 + mapH - t / 4 * mapH;
     ctx.fillText(fmt(v, 2), barX + barW + 4, py);
   }
+  return {step: frame.step, nx, nz, x0, y0, scale, low, high};
 }
 
 // ---- time plot --------------------------------------------------------------
@@ -255,7 +264,7 @@ function ensurePanel(unit) {
   if (granview.units[unit]) return granview.units[unit];
   const none = document.getElementById('no-units');
   if (none) none.remove();
-  const panel = {unit, frame: null, history: [], lastStatusAt: 0, lastFrameAt: 0};
+  const panel = {unit, frame: null, maps: {}, history: [], lastStatusAt: 0, lastFrameAt: 0};
   panel.health = el('span', {class: 'badge stale', id: `${unit}-health`}, 'no data');
   panel.age = el('span', {class: 'age'});
   panel.canvases = {};
@@ -295,7 +304,7 @@ function onFrame(frame) {
   ++granview.framesReceived;
   const panel = ensurePanel(frame.unit);
   const surface = floats(frame.surface);
-  for (const f of FIELDS) drawHeatMap(panel.canvases[f.key], frame, f, floats(frame[f.key]), surface);
+  for (const f of FIELDS) panel.maps[f.key] = drawHeatMap(panel.canvases[f.key], frame, f, floats(frame[f.key]), surface);
   panel.frame = frame;
   panel.lastFrameAt = Date.now();
   panel.status.cells.frame.textContent = `step ${frame.step}, t = ${fmt(frame.sim_time, 5)} tau, ${frame.nx} × ${frame.nz} cells of ${fmt(frame.h)} d`;
