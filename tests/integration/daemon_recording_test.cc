@@ -293,14 +293,14 @@ TEST(DaemonRecording, SigkillAtRandomMomentsKeepsEveryFlushedFrame) {
   // journal says what was reported on disk and whether a write was in progress.
   // Even kills land anywhere: a random 0..0.8 s after the first frame is on
   // disk. Odd kills are aimed at a write (a frame write takes ~1 ms, a small
-  // part of the time): a random 0..1.5 ms after the journal shows a random
+  // part of the time): a random 0..0.6 ms after the journal shows a random
   // frame's write beginning (the test wakes on it through inotify).
   constexpr int kKills = 20;
   const int domain = granflow::test::dds_domain::recording_sigkill;
   std::mt19937 random(20261217);  // the moments are the same every run (the writer's timing is not)
   std::uniform_real_distribution<double> anywhere(0.0, 0.8);  // s after the first frame on disk
   std::uniform_int_distribution<long> aimed_frame(2, 60);
-  std::uniform_real_distribution<double> aimed_delay(0.0, 1.5e-3);  // s after its "begin"
+  std::uniform_real_distribution<double> aimed_delay(0.0, 0.6e-3);  // s after its "begin"
   int mid_frame = 0, mid_snapshot = 0;
   long frames_total = 0, lost_total = 0;
   for (int kill = 0; kill < kKills; ++kill) {
