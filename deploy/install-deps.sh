@@ -20,7 +20,7 @@ packages=(
   libsystemd-dev prometheus-cpp-dev   # granflowd: sd_notify (Type=notify, watchdog), --metrics
   systemd prometheus   # tests only: systemd-analyze verify of the unit file; a real Prometheus scrapes --metrics
   chromium chromium-driver python3-selenium   # tests only: granview's browser test (~77 s to install)
-  python3-matplotlib lammps   # benchmarks only: tests/bench/sweep_runtime_error.py (plot; --lammps)
+  python3-matplotlib lammps   # benchmarks: tests/bench/sweep_runtime_error.py (plot; --lammps); the browser test's reference viridis
 )
 
 missing=()
