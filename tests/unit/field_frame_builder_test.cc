@@ -30,12 +30,18 @@ TEST(FieldFrameBuilder, CarriesTheModelFieldsAsFloat32InSessionOrder) {
   ASSERT_EQ(frame.velocity().size(), 3 * g.cells());
   ASSERT_EQ(frame.surface().size(), g.cells());
   const std::vector<double> v = s.cell_velocity();
+  long empty = 0;
   for (size_t c = 0; c < g.cells(); ++c) {
-    ASSERT_EQ(frame.phi()[c], static_cast<float>(s.phi()[c]));
+    // A cell holding no material (fill 0) shows phi 0 and no velocity (RunModel::frame()).
+    const bool material = s.fill()[c] > 0;
+    empty += !material;
+    ASSERT_EQ(frame.phi()[c], material ? static_cast<float>(s.phi()[c]) : 0.0f);
     ASSERT_EQ(frame.surface()[c], static_cast<float>(s.level_set()[c]));
-    for (int k = 0; k < 3; ++k) ASSERT_EQ(frame.velocity()[3 * c + k], static_cast<float>(v[3 * c + k]));
+    for (int k = 0; k < 3; ++k)
+      ASSERT_EQ(frame.velocity()[3 * c + k], material ? static_cast<float>(v[3 * c + k]) : 0.0f);
     for (int k = 0; k < 6; ++k) ASSERT_EQ(frame.stress()[6 * c + k], static_cast<float>(s.stress()[6 * c + k]));
   }
+  EXPECT_GT(empty, 0);  // the column's container is taller than its fill
   // Sign: a column at rest is in compression (tensile positive), zz < 0 at the bottom.
   EXPECT_LT(frame.stress()[6 * g.cell(g.nx / 2, 0, 0) + 2], 0.0f);
 }
