@@ -16,8 +16,6 @@ namespace {
 
 /// Densest random packing a cell may reach; phi is kept in [0, kPhiMax].
 constexpr double kPhiMax = 0.74;
-/// Plastic shear rate below which a cell on the yield surface counts as at rest, 1/tau.
-constexpr double kPlasticRateAtRest = 1e-3;
 /// Below this fill a cell's phi is not solid / fill (too noisy), d^3 / d^3.
 constexpr double kMinFillForPhi = 0.05;
 
@@ -356,7 +354,6 @@ void ContinuumSolver::update_stress(bool frozen) {
       for (int i = 0; i < g.nx; ++i) {
         const size_t c = g.cell(i, j, k);
         if (!carries_stress(c)) {
-          state_.yielded[c] = 0;
           std::fill_n(&state_.stress[6 * c], 6, 0.0);
           std::fill_n(&state_.viscous_stress[6 * c], 6, 0.0);
           continue;
@@ -364,12 +361,7 @@ void ContinuumSolver::update_stress(bool frozen) {
         const Eigen::Matrix3d L = velocity_gradient(g, state_.velocity, i, j, k);
         const Eigen::Matrix3d rotated = rotate_objectively(stress_matrix(state_.stress, c), L, dt);
         Eigen::Matrix3d sigma = rotated + elastic_increment(L, dt, moduli_);
-        const double trial_shear = shear_stress(sigma);
-        const bool plastic = yield_.return_to_yield(sigma, state_.phi[c], shear_rate(L)) == YieldOutcome::plastic;
-        // Flowing plastically, not merely sitting on the yield surface (a pile at
-        // rest can): the plastic shear rate (tau_trial - tau_bar) / (G dt).
-        state_.yielded[c] =
-            plastic && trial_shear - shear_stress(sigma) > kPlasticRateAtRest * moduli_.shear * dt;
+        yield_.return_to_yield(sigma, state_.phi[c], shear_rate(L));
         store_stress(state_.stress, c, sigma);
         store_stress(state_.viscous_stress, c, (damping_time / dt) * (sigma - rotated));
       }
@@ -523,7 +515,6 @@ void ContinuumSolver::restore(const ContinuumSolverState& saved) {
   check("phi", f.phi.size(), cells);
   check("level_set", f.level_set.size(), cells);
   check("fill", f.fill.size(), cells);
-  check("yielded", f.yielded.size(), cells);
   check("plate_solid_fraction", saved.plate_solid_fraction.size(), cells);
   state_ = f;
   solid_fraction_ = saved.plate_solid_fraction;

@@ -21,8 +21,7 @@ struct ContinuumState {
         viscous_stress(6 * g.cells(), 0.0),
         phi(g.cells(), 0.0),
         level_set(g.cells(), 0.0),
-        fill(g.cells(), 0.0),
-        yielded(g.cells(), 0) {}
+        fill(g.cells(), 0.0) {}
 
   // --- nodes ---
   std::vector<double> velocity;   ///< u, 3 per node (x, y, z), sqrt(g d)
@@ -37,9 +36,6 @@ struct ContinuumState {
   std::vector<double> phi;        ///< packing fraction of the material in the cell
   std::vector<double> level_set;  ///< signed distance to the free surface, d, negative in material
   std::vector<double> fill;       ///< fraction of the cell volume holding material, 0..1
-  /// 1 where the last stress update found plastic flow (returned to the yield
-  /// surface at a plastic shear rate above 1e-3 / tau), else 0.
-  std::vector<std::uint8_t> yielded;
 
   // --- clocks and boundary state ---
   double time = 0.0;          ///< simulated time, tau
