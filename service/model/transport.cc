@@ -128,13 +128,10 @@ PhiTransportResult advect_phi(const Grid& g, const std::vector<double>& node_vel
       else clamps.floored -= solid[c] * volume;
       continue;
     }
+    // Above: no cell left holding material is over its room (the excess moved up or was capped).
     if (solid[c] < 0) {
       clamps.floored -= solid[c] * volume;
       phi[c] = 0.0;
-    } else if (solid[c] > in.phi_max * in.fill_after[c]) {
-      clamps.capped += (solid[c] - in.phi_max * in.fill_after[c]) * volume;
-      ++clamps.capped_cells;
-      phi[c] = in.phi_max;
     } else {  // min: solid == room can divide to one ulp above phi_max
       phi[c] = std::min(solid[c] / in.fill_after[c], in.phi_max);
     }
