@@ -27,6 +27,7 @@ find_package(Threads REQUIRED)
 
 add_subdirectory(service/model)
 add_subdirectory(service/io)
+add_subdirectory(service/run)
 add_subdirectory(service/cli)
 add_subdirectory(idl)
 add_subdirectory(service/dds)

@@ -1,12 +1,8 @@
 # granflow: the headless batch runner. granflow_cli holds everything but main()
 # so the unit tests can reach the progress and summary code.
 add_library(granflow_cli STATIC
-  logging.cc
   progress.cc
   summary_json.cc
-  run_model.cc
-  threads_option.cc
-  checkpoints.cc
   boundary_schedule.cc
   run_command.cc
   scene_command.cc
@@ -19,7 +15,7 @@ target_include_directories(granflow_cli PUBLIC ${CMAKE_SOURCE_DIR}/service)
 target_compile_definitions(granflow_cli PRIVATE GRANFLOW_VERSION="${PROJECT_VERSION}")
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
-target_link_libraries(granflow_cli PUBLIC granflow_io granflow_model spdlog::spdlog CLI11::CLI11 fmt::fmt
+target_link_libraries(granflow_cli PUBLIC granflow_run spdlog::spdlog CLI11::CLI11 fmt::fmt
   PRIVATE PkgConfig::CAIRO)
 
 add_executable(granflow main.cc)

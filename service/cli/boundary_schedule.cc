@@ -6,8 +6,8 @@
 #include <fmt/format.h>
 #include <toml++/toml.h>
 
-#include "cli/logging.hh"
-#include "cli/run_model.hh"
+#include "run/logging.hh"
+#include "run/run_model.hh"
 #include "model/errors.hh"
 
 namespace granflow {

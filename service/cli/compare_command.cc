@@ -7,7 +7,7 @@
 
 #include <fmt/format.h>
 
-#include "cli/logging.hh"
+#include "run/logging.hh"
 #include "io/dem_comparison.hh"
 #include "io/dem_reference.hh"
 #include "io/quoted_string.hh"

@@ -23,7 +23,7 @@
 #include <CLI/CLI.hpp>
 
 #include "cli/compare_command.hh"
-#include "cli/logging.hh"
+#include "run/logging.hh"
 #include "cli/plot_command.hh"
 #include "cli/run_command.hh"
 #include "cli/scene_command.hh"

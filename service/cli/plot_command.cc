@@ -7,7 +7,7 @@
 
 #include <fmt/format.h>
 
-#include "cli/logging.hh"
+#include "run/logging.hh"
 #include "cli/plot_fields.hh"
 #include "cli/plot_render.hh"
 #include "io/dem_reference.hh"

@@ -7,7 +7,7 @@
 
 #include <fmt/format.h>
 
-#include "cli/logging.hh"
+#include "run/logging.hh"
 
 namespace granflow {
 

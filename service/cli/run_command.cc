@@ -12,15 +12,15 @@
 #include <fmt/ranges.h>
 
 #include "cli/boundary_schedule.hh"
-#include "cli/checkpoints.hh"
-#include "cli/logging.hh"
+#include "run/checkpoints.hh"
+#include "run/logging.hh"
 #include "cli/progress.hh"
 #include "cli/summary_json.hh"
-#include "cli/threads_option.hh"
+#include "run/threads_option.hh"
 #include "io/scene_file.hh"
 #include "io/session_writer.hh"
 #include "io/xdmf_sidecar.hh"
-#include "cli/run_model.hh"
+#include "run/run_model.hh"
 #include "model/errors.hh"
 
 namespace granflow {

@@ -2,7 +2,7 @@
 
 #include <chrono>
 
-#include "cli/logging.hh"
+#include "run/logging.hh"
 #include "io/xdmf_sidecar.hh"
 
 namespace granflow {

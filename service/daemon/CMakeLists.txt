@@ -12,7 +12,7 @@ target_include_directories(granflow_daemon PUBLIC ${CMAKE_SOURCE_DIR}/service)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(LIBSYSTEMD REQUIRED IMPORTED_TARGET libsystemd)  # sd_notify (Debian libsystemd-dev)
 find_package(prometheus-cpp REQUIRED)  # --metrics (Debian prometheus-cpp-dev)
-target_link_libraries(granflow_daemon PUBLIC granflow_cli granflow_dds Threads::Threads prometheus-cpp::pull
+target_link_libraries(granflow_daemon PUBLIC granflow_run granflow_dds Threads::Threads prometheus-cpp::pull
   PRIVATE PkgConfig::LIBSYSTEMD)
 target_compile_definitions(granflow_daemon PRIVATE GRANFLOW_VERSION="${PROJECT_VERSION}")
 

@@ -12,7 +12,7 @@
 
 #include <fmt/format.h>
 
-#include "cli/logging.hh"
+#include "run/logging.hh"
 #include "dds/field_frame_builder.hh"
 #include "io/scene_file.hh"
 #include "io/xdmf_sidecar.hh"

@@ -14,8 +14,8 @@
 #include <string>
 #include <vector>
 
-#include "cli/checkpoints.hh"
-#include "cli/run_model.hh"
+#include "run/checkpoints.hh"
+#include "run/run_model.hh"
 #include "dds/match_counter.hh"
 #include "dds/reply_inbox.hh"
 #include "daemon/daemon_metrics.hh"

@@ -4,8 +4,8 @@
 
 #include <fmt/format.h>
 
-#include "cli/logging.hh"
-#include "cli/threads_option.hh"
+#include "run/logging.hh"
+#include "run/threads_option.hh"
 #include "model/errors.hh"
 
 namespace granflow {

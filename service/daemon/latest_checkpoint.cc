@@ -6,7 +6,7 @@
 
 #include <fmt/format.h>
 
-#include "cli/logging.hh"
+#include "run/logging.hh"
 #include "model/errors.hh"
 
 namespace granflow {

@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "cli/checkpoints.hh"
+#include "run/checkpoints.hh"
 
 namespace granflow {
 

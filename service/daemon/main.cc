@@ -20,8 +20,8 @@
 #include <CLI/CLI.hpp>
 #include <fmt/ranges.h>
 
-#include "cli/logging.hh"
-#include "cli/checkpoints.hh"
+#include "run/logging.hh"
+#include "run/checkpoints.hh"
 #include "daemon/daemon.hh"
 #include "daemon/daemon_options.hh"
 #include "daemon/latest_checkpoint.hh"

@@ -4,7 +4,7 @@
 
 #include <systemd/sd-daemon.h>
 
-#include "cli/logging.hh"
+#include "run/logging.hh"
 
 namespace granflow {
 

@@ -11,7 +11,7 @@
 
 #include <fmt/format.h>
 
-#include "cli/logging.hh"
+#include "run/logging.hh"
 
 namespace granflow {
 

@@ -38,11 +38,11 @@
 #include <variant>
 #include <vector>
 
-#include "cli/run_model.hh"
+#include "run/run_model.hh"
 #include "granflow.h"
 #include "io/session_writer.hh"
 #include "model/grid.hh"
-#include "model/particles.hh"
+#include "model/discrete/particles.hh"
 
 namespace granflow {
 

@@ -11,8 +11,8 @@
 
 #include <string>
 
-#include "model/packing_generator.hh"
-#include "model/particles.hh"
+#include "model/packing/packing_generator.hh"
+#include "model/discrete/particles.hh"
 #include "model/scene.hh"
 
 namespace granflow {

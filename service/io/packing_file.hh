@@ -16,7 +16,7 @@
 #include <istream>
 #include <string>
 
-#include "model/particles.hh"
+#include "model/discrete/particles.hh"
 
 namespace granflow {
 

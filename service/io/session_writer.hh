@@ -56,7 +56,7 @@
 #include <string>
 
 #include "model/grid.hh"
-#include "model/particles.hh"
+#include "model/discrete/particles.hh"
 
 namespace granflow {
 

@@ -1,10 +1,10 @@
-#include "coupled_model.hh"
+#include "model/coupled_model.hh"
 
 #include <algorithm>
 #include <cmath>
 
-#include "cell_strain.hh"
-#include "errors.hh"
+#include "model/discrete/cell_strain.hh"
+#include "model/errors.hh"
 
 namespace granflow {
 

@@ -20,13 +20,13 @@
 #include <utility>
 #include <vector>
 
-#include "continuum_solver.hh"
-#include "deposition.hh"
-#include "discrete_params.hh"
-#include "model_state.hh"
-#include "overlap_relaxation.hh"
-#include "particles.hh"
-#include "worker_pool.hh"
+#include "model/continuum/continuum_solver.hh"
+#include "model/discrete/deposition.hh"
+#include "model/discrete/discrete_params.hh"
+#include "model/model_state.hh"
+#include "model/discrete/overlap_relaxation.hh"
+#include "model/discrete/particles.hh"
+#include "model/worker_pool.hh"
 
 namespace granflow {
 

@@ -1,9 +1,9 @@
-#include "grid.hh"
+#include "model/grid.hh"
 
 #include <algorithm>
 #include <cmath>
 
-#include "verify.hh"
+#include "model/verify.hh"
 
 namespace granflow {
 

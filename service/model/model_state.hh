@@ -19,8 +19,8 @@
 #include <utility>
 #include <vector>
 
-#include "continuum_state.hh"
-#include "particles.hh"
+#include "model/continuum/continuum_state.hh"
+#include "model/discrete/particles.hh"
 
 namespace granflow {
 

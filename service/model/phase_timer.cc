@@ -1,4 +1,4 @@
-#include "phase_timer.hh"
+#include "model/phase_timer.hh"
 
 #include <numeric>
 

@@ -9,7 +9,7 @@
 #include <utility>
 #include <vector>
 
-#include "discrete_params.hh"
+#include "model/discrete/discrete_params.hh"
 
 namespace granflow {
 
@@ -100,7 +100,7 @@ struct NumericsParams {
 };
 
 /// Where the initial particles come from, and how a generated packing is made
-/// (model/packing_generator.hh; a generated packing is cached by scene and seed).
+/// (model/packing/packing_generator.hh; a generated packing is cached by scene and seed).
 struct PackingParams {
   /// "generate", or the path of a packing file (LAMMPS text dump or `x y z diameter`
   /// text); a relative path is relative to the scene file's directory.

@@ -1,6 +1,6 @@
-#include "worker_pool.hh"
+#include "model/worker_pool.hh"
 
-#include "verify.hh"
+#include "model/verify.hh"
 
 namespace granflow {
 

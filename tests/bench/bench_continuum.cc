@@ -6,7 +6,7 @@
 #include <benchmark/benchmark.h>
 
 #include "io/scene_file.hh"
-#include "model/continuum_solver.hh"
+#include "model/continuum/continuum_solver.hh"
 
 namespace granflow {
 namespace {

@@ -28,7 +28,7 @@
 
 #include <CLI/CLI.hpp>
 
-#include "cli/run_model.hh"
+#include "run/run_model.hh"
 #include "dds/field_frame_builder.hh"
 #include "dds/participant.hh"
 #include "granflow.h"

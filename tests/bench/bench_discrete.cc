@@ -9,9 +9,9 @@
 #include <cmath>
 #include <random>
 
-#include "model/deposition.hh"
+#include "model/discrete/deposition.hh"
 #include "model/grid.hh"
-#include "model/overlap_relaxation.hh"
+#include "model/discrete/overlap_relaxation.hh"
 
 namespace granflow {
 namespace {

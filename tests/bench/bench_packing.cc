@@ -3,8 +3,8 @@
 // generation each (no cache). Counters: particles, bulk phi, max overlap.
 #include <benchmark/benchmark.h>
 
-#include "model/packing_generator.hh"
-#include "model/packing_metrics.hh"
+#include "model/packing/packing_generator.hh"
+#include "model/packing/packing_metrics.hh"
 
 namespace granflow {
 namespace {

@@ -30,8 +30,8 @@
 #include <thread>
 
 #include "cli/boundary_schedule.hh"
-#include "cli/checkpoints.hh"
-#include "cli/run_model.hh"
+#include "run/checkpoints.hh"
+#include "run/run_model.hh"
 #include "integration/run_binaries.hh"
 #include "io/checkpoint_file.hh"
 #include "io/scene_file.hh"

@@ -7,8 +7,8 @@
 #include <random>
 #include <vector>
 
-#include "model/overlap_relaxation.hh"
-#include "model/particles.hh"
+#include "model/discrete/overlap_relaxation.hh"
+#include "model/discrete/particles.hh"
 
 namespace granflow::test {
 

@@ -29,7 +29,7 @@
 
 #include "model/coupled_model.hh"
 #include "model/errors.hh"
-#include "model/packing_generator.hh"
+#include "model/packing/packing_generator.hh"
 
 namespace granflow::test {
 

@@ -5,8 +5,8 @@
 #include <cmath>
 #include <vector>
 
-#include "model/continuum_solver.hh"
-#include "model/discrete_operators.hh"
+#include "model/continuum/continuum_solver.hh"
+#include "model/continuum/discrete_operators.hh"
 #include "model/grid.hh"
 #include "model/scene.hh"
 

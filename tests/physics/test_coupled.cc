@@ -5,7 +5,7 @@
 #include <cmath>
 
 #include "model/coupled_model.hh"
-#include "model/packing_generator.hh"
+#include "model/packing/packing_generator.hh"
 #include "scenes.hh"
 
 namespace granflow {

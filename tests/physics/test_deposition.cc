@@ -13,7 +13,7 @@
 #include <random>
 #include <vector>
 
-#include "model/deposition.hh"
+#include "model/discrete/deposition.hh"
 
 namespace granflow {
 namespace {

@@ -15,7 +15,7 @@
 
 #include <cmath>
 
-#include "model/yield_law.hh"
+#include "model/continuum/yield_law.hh"
 #include "scenes.hh"
 
 namespace granflow {

@@ -16,8 +16,8 @@
 #include <tuple>
 #include <vector>
 
-#include "model/cell_list.hh"
-#include "model/overlap_relaxation.hh"
+#include "model/discrete/cell_list.hh"
+#include "model/discrete/overlap_relaxation.hh"
 #include "particle_sets.hh"
 
 namespace granflow {

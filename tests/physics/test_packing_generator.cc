@@ -8,8 +8,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include "model/packing_generator.hh"
-#include "model/packing_metrics.hh"
+#include "model/packing/packing_generator.hh"
+#include "model/packing/packing_metrics.hh"
 
 namespace granflow {
 namespace {

@@ -11,7 +11,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "model/yield_law.hh"
+#include "model/continuum/yield_law.hh"
 #include "scenes.hh"
 
 namespace granflow {

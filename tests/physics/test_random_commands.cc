@@ -9,7 +9,7 @@
 #include <cmath>
 
 #include "model/coupled_model.hh"
-#include "model/packing_generator.hh"
+#include "model/packing/packing_generator.hh"
 #include "random_boundary_run.hh"
 #include "scenes.hh"
 

@@ -14,9 +14,9 @@
 #include <random>
 #include <vector>
 
-#include "model/cell_strain.hh"
+#include "model/discrete/cell_strain.hh"
 #include "model/grid.hh"
-#include "model/overlap_relaxation.hh"
+#include "model/discrete/overlap_relaxation.hh"
 #include "particle_sets.hh"
 
 namespace granflow {

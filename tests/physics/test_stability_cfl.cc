@@ -23,7 +23,7 @@
 
 #include "model/coupled_model.hh"
 #include "model/errors.hh"
-#include "model/packing_generator.hh"
+#include "model/packing/packing_generator.hh"
 #include "scenes.hh"
 
 namespace granflow {

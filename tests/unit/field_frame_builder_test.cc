@@ -2,7 +2,7 @@
 // (both come from RunModel::frame(); the session writer stores float32 too).
 #include <gtest/gtest.h>
 
-#include "cli/run_model.hh"
+#include "run/run_model.hh"
 #include "dds/field_frame_builder.hh"
 #include "io/scene_file.hh"
 

@@ -9,8 +9,8 @@
 
 #include "io/packing_file.hh"
 #include "model/errors.hh"
-#include "model/packing_generator.hh"
-#include "model/packing_metrics.hh"
+#include "model/packing/packing_generator.hh"
+#include "model/packing/packing_metrics.hh"
 #include "support/temp_dir.hh"
 
 namespace granflow {

@@ -1,0 +1,623 @@
+#include "model/continuum/continuum_solver.hh"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "model/continuum/discrete_operators.hh"
+#include "model/errors.hh"
+#include "model/verify.hh"
+#include "model/continuum/level_set.hh"
+#include "model/continuum/transport.hh"
+
+namespace granflow {
+
+namespace {
+
+/// Densest random packing a cell may reach; phi is kept in [0, kPhiMax].
+constexpr double kPhiMax = 0.74;
+/// Below this fill a cell's phi is not solid / fill (too noisy), d^3 / d^3.
+constexpr double kMinFillForPhi = 0.05;
+
+/// Initial packing fraction at height z: the scene's profile (piecewise linear,
+/// constant beyond its ends) or its uniform value.
+double initial_phi(const MaterialParams& m, double z) {
+  const auto& prof = m.phi_profile;
+  if (prof.empty()) return m.phi;
+  if (z <= prof.front().first) return prof.front().second;
+  if (z >= prof.back().first) return prof.back().second;
+  for (size_t n = 1; n < prof.size(); ++n)
+    if (z <= prof[n].first) {
+      const auto& [z0, p0] = prof[n - 1];
+      const auto& [z1, p1] = prof[n];
+      return z1 > z0 ? p0 + (p1 - p0) * (z - z0) / (z1 - z0) : p1;
+    }
+  return prof.back().second;
+}
+
+std::string node_name(const Grid& g, size_t n) {
+  const int i = int(n % (g.nx + 1)), j = int((n / (g.nx + 1)) % g.ny), k = int(n / (size_t(g.nx + 1) * g.ny));
+  std::ostringstream s;
+  s << "node (" << i << ", " << j << ", " << k << ") at x = " << g.node_x(i) << ", z = " << g.node_z(k);
+  return s.str();
+}
+
+std::string cell_name(const Grid& g, size_t c) {
+  const int i = int(c % g.nx), j = int((c / g.nx) % g.ny), k = int(c / (size_t(g.nx) * g.ny));
+  std::ostringstream s;
+  s << "cell (" << i << ", " << j << ", " << k << ") at x = " << g.cell_x(i) << ", z = " << g.cell_z(k);
+  return s.str();
+}
+
+}  // namespace
+
+ContinuumSolver::ContinuumSolver(const Scene& scene)
+    : scene_(scene),
+      grid_(Grid::for_container(scene.container.width, scene.container.depth, scene.container.height, scene.grid.h,
+                                scene.grid.y_layers > 0 ? scene.grid.y_layers : 1)),
+      moduli_{scene.material.bulk_modulus, scene.material.shear_modulus},
+      yield_(scene.yield),
+      boundaries_(grid_, scene),
+      state_(grid_),
+      solid_fraction_(grid_.cells(), 0.0) {
+  if (moduli_.bulk <= 0 || moduli_.shear <= 0)
+    throw ConfigError("material.bulk_modulus and material.shear_modulus must be > 0");
+  // The CFL step is at most cfl h / c_p: above the damped scheme's limit an
+  // elastic region (a pile at rest) grows its fastest mode, which plastic
+  // yield can cap and hide (docs/stability.md: the measured limits).
+  const double z = scene.numerics.elastic_damping, cfl_limit = std::sqrt(1 + z * z) - z;
+  if (scene.numerics.check_dt_limit && scene.numerics.cfl > cfl_limit) {
+    std::ostringstream msg;
+    msg << "numerics.cfl = " << scene.numerics.cfl << " exceeds the stability limit " << cfl_limit
+        << " = sqrt(1 + z^2) - z of the elastic step for numerics.elastic_damping z = " << z
+        << " (numerics.check_dt_limit = false to go past it, for stability studies)";
+    throw ConfigError(msg.str());
+  }
+  phase_commands_ = timings_.phase("commands");
+  phase_velocity_ = timings_.phase("velocity");
+  phase_constraints_ = timings_.phase("constraints");
+  phase_stress_ = timings_.phase("stress");
+  phase_transport_ = timings_.phase("transport");
+  phase_checks_ = timings_.phase("checks");
+
+  state_.orifice_open = scene.orifice.open;
+  state_.orifice_width = scene.orifice.width;
+  state_.push_speed = scene.push.speed;
+  for (int k = 0; k < grid_.nz; ++k)
+    for (int j = 0; j < grid_.ny; ++j)
+      for (int i = 0; i < grid_.nx; ++i) {
+        const size_t c = grid_.cell(i, j, k);
+        state_.phi[c] = std::clamp(initial_phi(scene.material, grid_.cell_z(k)), 0.0, kPhiMax);
+        state_.level_set[c] = grid_.cell_z(k) - scene.material.fill_height;
+      }
+  mass_floor_ = 1e-9 * kSolidDensity * grid_.cell_volume();
+  update_solid_fraction();
+  recompute_fill();
+  update_time_step(false);  // a forced step is checked when it is taken
+}
+
+// ---------------------------------------------------------------- accessors
+
+double ContinuumSolver::time() const { return state_.time; }
+long ContinuumSolver::steps() const { return state_.step; }
+double ContinuumSolver::dt() const { return state_.dt; }
+double ContinuumSolver::wave_speed() const { return wave_speed_; }
+const std::vector<double>& ContinuumSolver::phi() const { return state_.phi; }
+const std::vector<double>& ContinuumSolver::stress() const { return state_.stress; }
+const std::vector<double>& ContinuumSolver::level_set() const { return state_.level_set; }
+const std::vector<double>& ContinuumSolver::node_velocity() const { return state_.velocity; }
+const std::vector<double>& ContinuumSolver::fill() const { return state_.fill; }
+std::vector<double> ContinuumSolver::cell_velocity() const { return cell_velocities(grid_, state_.velocity); }
+bool ContinuumSolver::orifice_open() const { return state_.orifice_open; }
+double ContinuumSolver::push_speed() const { return state_.push_speed; }
+double ContinuumSolver::plate_height() const { return state_.plate_height; }
+double ContinuumSolver::discharged_mass() const { return state_.discharged_mass; }
+
+double ContinuumSolver::total_mass() const {
+  double volume = 0;
+  for (size_t c = 0; c < grid_.cells(); ++c) volume += state_.phi[c] * state_.fill[c];
+  return kSolidDensity * volume * grid_.cell_volume();
+}
+
+void ContinuumSolver::set_orifice_open(bool open) { state_.orifice_open = open; }
+void ContinuumSolver::set_orifice_width(double width) {
+  if (!(width > 0)) throw ConfigError("orifice width must be > 0");
+  state_.orifice_width = width;
+}
+void ContinuumSolver::set_push_speed(double speed) { state_.push_speed = speed; }
+
+bool ContinuumSolver::carries_stress(size_t c) const {
+  return state_.fill[c] > 0.0 && state_.phi[c] >= scene_.yield.phi_sep;
+}
+
+void ContinuumSolver::update_solid_fraction() {
+  if (!boundaries_.has_plate()) return;
+  for (int k = 0; k < grid_.nz; ++k)
+    for (int j = 0; j < grid_.ny; ++j)
+      for (int i = 0; i < grid_.nx; ++i)
+        solid_fraction_[grid_.cell(i, j, k)] = boundaries_.cell_solid_fraction(i, k, state_.plate_height);
+}
+
+void ContinuumSolver::recompute_fill() { fill_from_level_set(grid_, state_.level_set, solid_fraction_, state_.fill); }
+
+void ContinuumSolver::compute_node_mass() {
+  std::fill(state_.node_mass.begin(), state_.node_mass.end(), 0.0);
+  const double volume = grid_.cell_volume();
+  for (int k = 0; k < grid_.nz; ++k)
+    for (int j = 0; j < grid_.ny; ++j)
+      for (int i = 0; i < grid_.nx; ++i) {
+        const size_t c = grid_.cell(i, j, k);
+        const double share = kSolidDensity * state_.phi[c] * state_.fill[c] * volume / 8.0;
+        if (share <= 0) continue;
+        for (size_t n : cell_corners(grid_, i, j, k)) state_.node_mass[n] += share;
+      }
+}
+
+// ---------------------------------------------------------------- time step
+
+void ContinuumSolver::update_time_step() { update_time_step(scene_.numerics.dt > 0); }
+
+void ContinuumSolver::update_time_step(bool forced) {
+  double phi_min = kPhiMax;
+  bool any = false;
+  for (size_t c = 0; c < grid_.cells(); ++c)
+    if (carries_stress(c)) {
+      phi_min = std::min(phi_min, state_.phi[c]);
+      any = true;
+    }
+  if (!any) phi_min = std::max(scene_.yield.phi_sep, 0.3);
+  wave_speed_ = std::sqrt(moduli_.p_wave() / (kSolidDensity * phi_min));
+  const double spacing = grid_.ny > 1 ? std::min(grid_.h, grid_.hy) : grid_.h;
+  if (forced) {
+    state_.dt = scene_.numerics.dt;
+    const double z = scene_.numerics.elastic_damping;
+    const double limit = (std::sqrt(1 + z * z) - z) * spacing / wave_speed_;
+    if (scene_.numerics.check_dt_limit && state_.dt > limit) {
+      std::ostringstream msg;
+      msg << "step " << state_.step << ", t = " << state_.time << " tau: unstable time step: numerics.dt = " << state_.dt
+          << " exceeds the stability limit " << limit << " tau = (sqrt(1 + z^2) - z) h / c_p with z = " << z
+          << ", h = " << spacing << ", c_p = " << wave_speed_;
+      throw NumericalError(msg.str());
+    }
+    return;
+  }
+  double speed_max = 0;
+  for (size_t n = 0; n < grid_.nodes(); ++n)
+    if (state_.node_mass[n] > mass_floor_) {
+      const double* u = &state_.velocity[3 * n];
+      speed_max = std::max(speed_max, std::sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]));
+    }
+  state_.dt = scene_.numerics.cfl * spacing / (wave_speed_ + speed_max);
+}
+
+// ---------------------------------------------------------------- phases
+
+void ContinuumSolver::update_velocity(bool frozen) {
+  const Grid& g = grid_;
+  const double dt = state_.dt, volume = g.cell_volume(), gravity = scene_.physics.gravity;
+  compute_node_mass();
+  std::vector<double>& force = state_.force;
+  std::fill(force.begin(), force.end(), 0.0);
+  // Internal force f = -sum_c V fill sigma . grad N  (div sigma at the nodes).
+  for (int k = 0; k < g.nz; ++k)
+    for (int j = 0; j < g.ny; ++j)
+      for (int i = 0; i < g.nx; ++i) {
+        const size_t c = g.cell(i, j, k);
+        if (!carries_stress(c)) continue;
+        const Eigen::Matrix3d sigma = stress_matrix(state_.stress, c) + stress_matrix(state_.viscous_stress, c);
+        // Over the open orifice nothing lies below the base nodes: the weak
+        // form's natural condition, no traction (sigma.n = 0), as at the free surface.
+        add_internal_force(g, sigma, volume * state_.fill[c], i, j, k, force);
+      }
+  for (size_t n = 0; n < g.nodes(); ++n) force[3 * n + 2] -= state_.node_mass[n] * gravity;
+
+  // Convective acceleration (u.grad)u, upwind along each axis, from the old velocity.
+  std::vector<double> convection;
+  if (!frozen) {
+    convection.assign(3 * g.nodes(), 0.0);
+    const std::vector<double>& u = state_.velocity;
+    for (int k = 0; k <= g.nz; ++k)
+      for (int j = 0; j < g.ny; ++j)
+        for (int i = 0; i <= g.nx; ++i) {
+          const size_t n = g.node(i, j, k);
+          if (state_.node_mass[n] <= mass_floor_) continue;
+          auto upwind_diff = [&](int axis, double speed, double spacing) -> Eigen::Vector3d {
+            const int s = speed > 0 ? -1 : 1;
+            int ii = i, jj = j, kk = k;
+            (axis == 0 ? ii : axis == 1 ? jj : kk) += s;
+            if (ii < 0 || ii > g.nx || kk < 0 || kk > g.nz) return Eigen::Vector3d::Zero();
+            const size_t m = g.node(ii, jj, kk);
+            if (m == n || state_.node_mass[m] <= mass_floor_) return Eigen::Vector3d::Zero();
+            return -s * Eigen::Vector3d(u[3 * n] - u[3 * m], u[3 * n + 1] - u[3 * m + 1], u[3 * n + 2] - u[3 * m + 2]) /
+                   spacing;
+          };
+          Eigen::Vector3d a = u[3 * n] * upwind_diff(0, u[3 * n], g.h) + u[3 * n + 2] * upwind_diff(2, u[3 * n + 2], g.h);
+          if (g.ny > 1) a += u[3 * n + 1] * upwind_diff(1, u[3 * n + 1], g.hy);
+          for (int q = 0; q < 3; ++q) convection[3 * n + q] = a[q];
+        }
+  }
+
+  for (size_t n = 0; n < g.nodes(); ++n) {
+    double* u = &state_.velocity[3 * n];
+    const double m = state_.node_mass[n];
+    if (m <= mass_floor_) {
+      u[0] = u[1] = u[2] = 0.0;
+      continue;
+    }
+    for (int q = 0; q < 3; ++q) u[q] += dt * (force[3 * n + q] / m - (frozen ? 0.0 : convection[3 * n + q]));
+  }
+
+}
+
+void ContinuumSolver::damp_hourglass() {
+  const Grid& g = grid_;
+  const double volume = g.cell_volume();
+  // numerics.hourglass is the fraction removed per reference step
+  // dt_ref = 0.5 h / c_p (the default CFL step at rest); a step dt removes
+  // 1 - (1 - hourglass)^(dt / dt_ref), so the damping per unit time, and with it
+  // the solution, does not depend on the step size.
+  const double spacing = g.ny > 1 ? std::min(g.h, g.hy) : g.h;
+  const double dt_ref = 0.5 * spacing / wave_speed_;
+  const double alpha = 1.0 - std::pow(1.0 - scene_.numerics.hourglass, state_.dt / dt_ref);
+  if (alpha > 0) {
+    std::vector<char> constrained(g.nodes(), 0);
+    for (int k = 0; k <= g.nz; ++k)
+      for (int i = 0; i <= g.nx; ++i)
+        if (boundaries_.is_constrained(state_, i, k))
+          for (int j = 0; j < g.ny; ++j) constrained[g.node(i, j, k)] = 1;
+    std::vector<double>& delta = hourglass_scratch_;
+    delta.assign(3 * g.nodes(), 0.0);
+    for (int k = 0; k < g.nz; ++k)
+      for (int j = 0; j < g.ny; ++j)
+        for (int i = 0; i < g.nx; ++i) {
+          const size_t c = g.cell(i, j, k);
+          const double share = kSolidDensity * state_.phi[c] * state_.fill[c] * volume / 8.0;
+          if (share <= 0) continue;
+          const auto corners = cell_corners(g, i, j, k);
+          const CornerVelocities u = gather_corners(g, state_.velocity, i, j, k);
+          Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+          for (const auto& v : u) mean += v;
+          mean /= 8.0;
+          const Eigen::Matrix3d L = velocity_gradient(g, u);
+          // L times the corner offset (+-h/2, +-hy/2, +-h/2), by column.
+          const Eigen::Vector3d lx = 0.5 * g.h * L.col(0), ly = 0.5 * g.hy * L.col(1), lz = 0.5 * g.h * L.col(2);
+          for (int corner = 0; corner < 8; ++corner) {
+            const Eigen::Vector3d linear =
+                mean + (corner & 1 ? lx : -lx) + (corner & 2 ? ly : -ly) + (corner & 4 ? lz : -lz);
+            const Eigen::Vector3d r = share * (u[corner] - linear);
+            double* d = &delta[3 * corners[corner]];
+            d[0] += r.x();
+            d[1] += r.y();
+            d[2] += r.z();
+          }
+        }
+    for (size_t n = 0; n < g.nodes(); ++n) {
+      const double m = state_.node_mass[n];
+      if (m <= mass_floor_ || constrained[n]) continue;
+      for (int q = 0; q < 3; ++q) state_.velocity[3 * n + q] -= alpha * delta[3 * n + q] / m;
+    }
+  }
+}
+
+void ContinuumSolver::apply_constraints() {
+  boundaries_.constrain(state_);
+  damp_hourglass();
+  // Extend the velocity into empty nodes next to the material (two layers),
+  // so the level set just outside the surface moves with it.
+  const Grid& g = grid_;
+  std::vector<char> has(g.nodes());
+  for (size_t n = 0; n < g.nodes(); ++n) has[n] = state_.node_mass[n] > mass_floor_;
+  for (int layer = 0; layer < 2; ++layer) {
+    std::vector<char> next = has;
+    for (int k = 0; k <= g.nz; ++k)
+      for (int j = 0; j < g.ny; ++j)
+        for (int i = 0; i <= g.nx; ++i) {
+          const size_t n = g.node(i, j, k);
+          if (has[n]) continue;
+          Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+          int count = 0;
+          auto take = [&](int ii, int jj, int kk) {
+            if (ii < 0 || ii > g.nx || kk < 0 || kk > g.nz) return;
+            const size_t m = g.node(ii, jj, kk);
+            if (!has[m]) return;
+            sum += Eigen::Vector3d(state_.velocity[3 * m], state_.velocity[3 * m + 1], state_.velocity[3 * m + 2]);
+            ++count;
+          };
+          take(i - 1, j, k);
+          take(i + 1, j, k);
+          take(i, j, k - 1);
+          take(i, j, k + 1);
+          if (g.ny > 1) {
+            take(i, j - 1, k);
+            take(i, j + 1, k);
+          }
+          if (count == 0) continue;
+          sum /= count;
+          for (int q = 0; q < 3; ++q) state_.velocity[3 * n + q] = sum[q];
+          next[n] = 1;
+        }
+    has.swap(next);
+  }
+}
+
+void ContinuumSolver::update_stress(bool frozen) {
+  const Grid& g = grid_;
+  const double dt = state_.dt;
+  auto active = [this](size_t c) { return carries_stress(c); };
+  const double damping_time = scene_.numerics.elastic_damping * g.h / wave_speed_;
+  if (!frozen) {
+    cell_velocity_ = cell_velocities(g, state_.velocity);
+    advect_upwind(g, cell_velocity_, dt, 6, state_.stress, active);
+  }
+  for (int k = 0; k < g.nz; ++k)
+    for (int j = 0; j < g.ny; ++j)
+      for (int i = 0; i < g.nx; ++i) {
+        const size_t c = g.cell(i, j, k);
+        if (!carries_stress(c)) {
+          std::fill_n(&state_.stress[6 * c], 6, 0.0);
+          std::fill_n(&state_.viscous_stress[6 * c], 6, 0.0);
+          continue;
+        }
+        const Eigen::Matrix3d L = velocity_gradient(g, state_.velocity, i, j, k);
+        const Eigen::Matrix3d rotated = rotate_objectively(stress_matrix(state_.stress, c), L, dt);
+        Eigen::Matrix3d sigma = rotated + elastic_increment(L, dt, moduli_);
+        yield_.return_to_yield(sigma, state_.phi[c], shear_rate(L));
+        store_stress(state_.stress, c, sigma);
+        store_stress(state_.viscous_stress, c, (damping_time / dt) * (sigma - rotated));
+      }
+}
+
+void ContinuumSolver::transport() {
+  const Grid& g = grid_;
+  const double dt = state_.dt;
+  const std::vector<double> level_set_before = state_.level_set, fill_before = state_.fill,
+                            plate_before = solid_fraction_;
+  // The surface and the plate move first; phi then follows the solid volume.
+  advect_upwind(g, cell_velocity_, dt, 1, state_.level_set, [](size_t) { return true; });
+  if ((state_.step + 1) % scene_.numerics.reinit_every == 0) reinitialize_level_set(g, state_.level_set);
+  update_solid_fraction();
+  recompute_fill();
+  const PhiTransportInput input{level_set_before, fill_before, state_.fill, plate_before, solid_fraction_, dt, kPhiMax,
+                                [this](int i) { return boundaries_.face_open_fraction(state_, i); }};
+  const PhiTransportResult moved = advect_phi(g, state_.velocity, input, state_.phi);
+  state_.discharged_mass += kSolidDensity * moved.discharged;
+  add_to(state_.phi_clamps, moved.clamps);
+}
+
+void ContinuumSolver::check_solution() const {
+  const Grid& g = grid_;
+  auto where = [&](const std::string& what) {
+    std::ostringstream s;
+    s << "step " << state_.step << ", t = " << state_.time << " tau (dt = " << state_.dt << "): " << what;
+    return s.str();
+  };
+  const double limit = scene_.numerics.max_speed_factor * wave_speed_;
+  for (size_t n = 0; n < g.nodes(); ++n) {
+    const double* u = &state_.velocity[3 * n];
+    if (!std::isfinite(u[0]) || !std::isfinite(u[1]) || !std::isfinite(u[2]))
+      throw NumericalError(where("non-finite velocity at " + node_name(g, n)));
+    const double speed = std::sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
+    if (speed > limit) {
+      std::ostringstream s;
+      s << "unstable: speed " << speed << " exceeds " << scene_.numerics.max_speed_factor
+        << " x the wave speed c_p = " << wave_speed_ << " at " << node_name(g, n) << " (dt = " << state_.dt
+        << ", stable below about " << g.h / wave_speed_
+        << " = h / c_p; or a boundary, e.g. the plate, moves faster than the material can follow)";
+      // A pile too soft to carry its own weight elastically falls faster than its waves.
+      const double load = kSolidDensity * scene_.material.phi * scene_.physics.gravity * scene_.material.fill_height;
+      if (load > 0.1 * moduli_.bulk)
+        s << "; the material is too soft for its load: rho g H / K = " << load / moduli_.bulk
+          << " (material.bulk_modulus K = " << moduli_.bulk << ", rho g H = " << load
+          << "), an elastic strain the model cannot carry: K must be well above rho g H";
+      throw NumericalError(where(s.str()));
+    }
+  }
+  for (size_t c = 0; c < g.cells(); ++c) {
+    for (int q = 0; q < 6; ++q)
+      if (!std::isfinite(state_.stress[6 * c + q])) throw NumericalError(where("non-finite stress at " + cell_name(g, c)));
+    if (!std::isfinite(state_.phi[c]) || !std::isfinite(state_.level_set[c]))
+      throw NumericalError(where("non-finite phi or level set at " + cell_name(g, c)));
+  }
+}
+
+double ContinuumSolver::bulk_residual() const {
+  const Grid& g = grid_;
+  double worst = 0;
+  for (int k = 1; k < g.nz; ++k)
+    for (int j = 0; j < g.ny; ++j)
+      for (int i = 1; i < g.nx; ++i) {
+        if (boundaries_.is_constrained(state_, i, k)) continue;
+        bool bulk = true;
+        for (int dk = -1; dk <= 0 && bulk; ++dk)
+          for (int dj = -1; dj <= 0 && bulk; ++dj)
+            for (int di = -1; di <= 0 && bulk; ++di) {
+              const size_t c = g.cell(i + di, g.wrap_y(j + dj), k + dk);
+              bulk = state_.fill[c] >= 1.0 && carries_stress(c);
+            }
+        if (!bulk) continue;
+        const size_t n = g.node(i, j, k);
+        const double weight = state_.node_mass[n] * scene_.physics.gravity;
+        if (weight <= 0) continue;
+        const double* f = &state_.force[3 * n];
+        worst = std::max(worst, std::sqrt(f[0] * f[0] + f[1] * f[1] + f[2] * f[2]) / weight);
+      }
+  return worst;
+}
+
+// ---------------------------------------------------------------- coupling
+
+void ContinuumSolver::set_packing_fraction(const std::vector<double>& solid_fraction) {
+  VERIFY(solid_fraction.size() == grid_.cells(), "one solid fraction per cell");
+  const Grid& g = grid_;
+  // The deposition kernel spreads the top layer of the pile into the empty
+  // cells above the surface; that solid belongs to the material below, so in
+  // each column it is folded down into the first cell holding material (as the
+  // kernel folds weight back at the walls). Then phi, the packing of the
+  // material part of a cell, is solid / fill.
+  PhiClampTally clamped;
+  for (int j = 0; j < g.ny; ++j)
+    for (int i = 0; i < g.nx; ++i) {
+      double carried = 0;
+      for (int k = g.nz - 1; k >= 0; --k) {
+        const size_t c = g.cell(i, j, k);
+        const double solid = solid_fraction[c] + carried;
+        if (state_.fill[c] <= kMinFillForPhi) {
+          carried = solid;
+          continue;
+        }
+        carried = 0;
+        const double room = kPhiMax * state_.fill[c];
+        if (solid > room) {
+          clamped.feedback_capped += (solid - room) * g.cell_volume();
+          ++clamped.capped_cells;
+        }
+        state_.phi[c] = std::min(kPhiMax, solid / state_.fill[c]);
+      }
+      // Solid carried below the lowest cell holding material: none in the column to take it.
+      if (carried > 0) clamped.stranded += carried * g.cell_volume();
+    }
+  clamped.feedback_capped_largest = clamped.feedback_capped;
+  add_to(state_.phi_clamps, clamped);
+}
+
+void ContinuumSolver::nudge_surface(const std::vector<double>& solid_fraction, double reference_phi, double weight) {
+  VERIFY(solid_fraction.size() == grid_.cells() && reference_phi > 0 && weight >= 0 && weight <= 1,
+         "nudge_surface arguments");
+  // Target: the signed distance to the contour where the deposited solid
+  // fraction is half the bulk value (a smoothed surface of the pile), built as
+  // h (1/2 - solid / reference) (negative in the pile) and reinitialised.
+  std::vector<double> target(grid_.cells());
+  for (size_t c = 0; c < grid_.cells(); ++c) target[c] = grid_.h * (0.5 - solid_fraction[c] / reference_phi);
+  reinitialize_level_set(grid_, target);
+  for (size_t c = 0; c < grid_.cells(); ++c) state_.level_set[c] += weight * (target[c] - state_.level_set[c]);
+  recompute_fill();
+}
+
+// ---------------------------------------------------------------- checkpoints
+
+ContinuumSolverState ContinuumSolver::capture() const { return {state_, solid_fraction_, wave_speed_}; }
+
+void ContinuumSolver::restore(const ContinuumSolverState& saved) {
+  const ContinuumState& f = saved.fields;
+  const size_t nodes = grid_.nodes(), cells = grid_.cells();
+  auto check = [](const char* name, size_t got, size_t want) {
+    if (got != want) {
+      std::ostringstream s;
+      s << "continuum array '" << name << "' holds " << got << " values, the scene's grid needs " << want;
+      throw DataError(s.str());
+    }
+  };
+  check("velocity", f.velocity.size(), 3 * nodes);
+  check("node_mass", f.node_mass.size(), nodes);
+  check("force", f.force.size(), 3 * nodes);
+  check("stress", f.stress.size(), 6 * cells);
+  check("viscous_stress", f.viscous_stress.size(), 6 * cells);
+  check("phi", f.phi.size(), cells);
+  check("level_set", f.level_set.size(), cells);
+  check("fill", f.fill.size(), cells);
+  check("plate_solid_fraction", saved.plate_solid_fraction.size(), cells);
+  state_ = f;
+  solid_fraction_ = saved.plate_solid_fraction;
+  wave_speed_ = saved.wave_speed;
+}
+
+// ---------------------------------------------------------------- drivers
+
+EquilibriumReport ContinuumSolver::relax_to_equilibrium() {
+  // A pile whose weight would strain it elastically by more than 1/2 is outside
+  // the small-strain model; with the outflow capped at the orifice it would not
+  // blow up but creep on without meaning.
+  const double load = kSolidDensity * scene_.material.phi * scene_.physics.gravity * scene_.material.fill_height;
+  if (load > 0.5 * moduli_.bulk) {
+    std::ostringstream s;
+    s << "the material is too soft for its load: rho g H / K = " << load / moduli_.bulk
+      << " (material.bulk_modulus K = " << moduli_.bulk << ", rho g H = " << load
+      << "), an elastic strain the model cannot carry: K must be well above rho g H";
+    throw NumericalError(s.str());
+  }
+  // A static pile before t = 0: orifice closed, plate at rest, material frozen.
+  const bool was_open = state_.orifice_open;
+  const double speed = state_.push_speed;
+  state_.orifice_open = false;
+  state_.push_speed = 0.0;
+  update_time_step(false);  // the pseudo-time of the relaxation always takes the safe step
+  // Damping of the slowest mode (vertical P mode of the fill, or lateral shear
+  // across the width), about critical: velocity *= 1 - 2 omega_min dt per step.
+  const double rho = kSolidDensity * scene_.material.phi;
+  const double c_s = std::sqrt(moduli_.shear / rho);
+  const double omega_min = std::min(M_PI * wave_speed_ / (2.0 * scene_.material.fill_height),
+                                    M_PI * c_s / grid_.width());
+  const double damping = std::clamp(2.0 * omega_min * state_.dt, 1e-4, 0.5);
+  EquilibriumReport report;
+  for (report.steps = 0; report.steps < scene_.numerics.relax_max_steps; ++report.steps) {
+    update_velocity(true);
+    report.residual = bulk_residual();
+    if (report.residual < scene_.numerics.relax_tolerance && report.steps > 0) {
+      report.converged = true;
+      break;
+    }
+    for (double& u : state_.velocity) u *= 1.0 - damping;
+    apply_constraints();
+    update_stress(true);
+    check_solution();
+  }
+  std::fill(state_.velocity.begin(), state_.velocity.end(), 0.0);
+  state_.orifice_open = was_open;
+  state_.push_speed = speed;
+  update_time_step(false);
+  if (!report.converged) {
+    std::ostringstream s;
+    s << "initial equilibrium not reached: residual " << report.residual << " after " << report.steps
+      << " steps (tolerance " << scene_.numerics.relax_tolerance << ", numerics.relax_max_steps)";
+    throw NumericalError(s.str());
+  }
+  return report;
+}
+
+void ContinuumSolver::step(double until) {
+  {
+    ScopedPhase phase(timings_, phase_commands_);
+    update_time_step();
+    // Land on `until`: shorten the last step, or split the last two evenly so
+    // no sliver of a step is left.
+    const double remaining = until - state_.time;
+    if (remaining <= state_.dt)
+      state_.dt = remaining;
+    else if (remaining < 2 * state_.dt)
+      state_.dt = 0.5 * remaining;
+    const double z = state_.plate_height + state_.push_speed * state_.dt;
+    state_.plate_height = std::clamp(z, 0.0, scene_.push.z_max);
+  }
+  {
+    ScopedPhase phase(timings_, phase_velocity_);
+    update_velocity(false);
+  }
+  {
+    ScopedPhase phase(timings_, phase_constraints_);
+    apply_constraints();
+  }
+  {
+    ScopedPhase phase(timings_, phase_stress_);
+    update_stress(false);
+  }
+  {
+    ScopedPhase phase(timings_, phase_transport_);
+    transport();
+  }
+  state_.time += state_.dt;
+  ++state_.step;
+  {
+    ScopedPhase phase(timings_, phase_checks_);
+    check_solution();
+  }
+}
+
+void ContinuumSolver::advance_to(double t) {
+  const double tolerance = 1e-12 * std::max(1.0, std::abs(t));
+  while (state_.time < t - tolerance) {
+    step(t);
+    if (t - state_.time <= tolerance) state_.time = t;
+  }
+}
+
+}  // namespace granflow

@@ -1,0 +1,167 @@
+// ContinuumSolver: the elastoplastic continuum half of granflow's model
+// (DESIGN.md §3) on a Wilkins-layout staggered grid (velocity at nodes, stress,
+// phi and level set at cell centres; see grid.hh).
+//
+//   rho (du/dt + u.grad u) = div sigma + rho g                       (nodes)
+//   dsigma/dt + u.grad sigma - (W sigma - sigma W) = lambda tr(D) I + 2 G D,
+//   then Drucker-Prager radial return with mu_y(phi)                 (cells)
+//
+// One step(): apply boundary commands, momentum (velocity from the old stress),
+// wall constraints, stress (from the new velocity), transport (phi and level
+// set), checks; each a named, timed phase.
+#pragma once
+
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "model/continuum/boundaries.hh"
+#include "model/continuum/continuum_state.hh"
+#include "model/grid.hh"
+#include "model/model_state.hh"
+#include "model/phase_timer.hh"
+#include "model/scene.hh"
+#include "model/continuum/stress_update.hh"
+#include "model/continuum/yield_law.hh"
+
+namespace granflow {
+
+/// Outcome of the initial static-equilibrium relaxation.
+struct EquilibriumReport {
+  long steps = 0;          ///< damped steps taken
+  double residual = 0.0;   ///< final bulk |div sigma + rho g| / (rho g), largest over bulk nodes
+  bool converged = false;  ///< residual below the scene's tolerance
+};
+
+class ContinuumSolver {
+ public:
+  /// Builds the grid and the initial material (zero velocity, zero stress) of
+  /// `scene`. Throws ConfigError for a scene the model cannot represent.
+  explicit ContinuumSolver(const Scene& scene);
+  ContinuumSolver(const ContinuumSolver&) = delete;
+  ContinuumSolver& operator=(const ContinuumSolver&) = delete;
+
+  /// Before t = 0: damped dynamic relaxation with the material frozen in place
+  /// (no advection, level set and phi fixed) until the bulk residual is under
+  /// numerics.relax_tolerance. Leaves zero velocity. Throws NumericalError if it
+  /// does not converge within numerics.relax_max_steps.
+  EquilibriumReport relax_to_equilibrium();
+
+  /// One continuum step of size dt() (recomputed from the CFL limits each step
+  /// unless numerics.dt forces it), shortened so as not to pass time `until`.
+  /// Throws NumericalError on a non-finite value or an instability detected in
+  /// the solution (message names step, time, cell).
+  void step(double until = std::numeric_limits<double>::infinity());
+
+  /// Steps until time() == t: the last steps are shortened to land on it.
+  void advance_to(double t);
+
+  // --- boundary commands (take effect at the next step) ---
+  void set_orifice_open(bool open);
+  void set_orifice_width(double width);  ///< d; > 0
+  void set_push_speed(double speed);     ///< d / tau, positive up
+  bool orifice_open() const;
+  double push_speed() const;
+  double plate_height() const;  ///< current plate top, d
+
+  // --- state ---
+  const Scene& scene() const { return scene_; }
+  const Grid& grid() const { return grid_; }
+  double time() const;
+  long steps() const;
+  double dt() const;  ///< the step size the next step() will use, tau
+  double wave_speed() const;  ///< c_p = sqrt((K + 4G/3) / rho_min), d / tau
+  const PhaseTimings& timings() const { return timings_; }
+
+  // --- fields at cell centres, flat x fastest then y then z (grid.hh) ---
+  const std::vector<double>& phi() const;        ///< packing fraction
+  const std::vector<double>& stress() const;     ///< 6 per cell: xx yy zz yz xz xy, Cauchy, tensile positive, m g / d^2
+  const std::vector<double>& level_set() const;  ///< signed distance to the free surface, d, negative inside
+  /// Velocity at cell centres (mean of the cell's corner nodes), 3 per cell, sqrt(g d).
+  std::vector<double> cell_velocity() const;
+  const std::vector<double>& node_velocity() const;  ///< 3 per node, sqrt(g d)
+  /// Fraction of each cell's volume filled with material (from the level set), 0..1.
+  const std::vector<double>& fill() const;
+  /// Total material mass in the grid, m (sum of rho_s phi fill V).
+  double total_mass() const;
+  /// Mass that has left through the orifice since t = 0, m.
+  double discharged_mass() const;
+
+  // --- coupling to the particles ---
+  /// Feeds the particles' deposited solid fraction (solid volume / cell volume,
+  /// per cell) back: phi = solid / fill, at most the densest packing; solid
+  /// deposited in empty cells above the surface counts in the first cell below
+  /// that holds material. Empty cells keep their phi.
+  void set_packing_fraction(const std::vector<double>& solid_fraction);
+  /// Moves the level set the fraction `weight` (0..1) toward the smoothed
+  /// surface of the particle pile: the contour where the deposited solid
+  /// fraction is half `reference_phi` (the bulk packing fraction).
+  void nudge_surface(const std::vector<double>& solid_fraction, double reference_phi, double weight);
+
+  // --- checkpoints (model_state.hh) ---
+  /// Everything this solver carries from one step to the next.
+  ContinuumSolverState capture() const;
+  /// Continues from `state` (captured from a solver of the same scene). Throws
+  /// DataError naming the array whose size does not match this grid.
+  void restore(const ContinuumSolverState& state);
+
+  /// Direct access for tests and for the coupling to particles.
+  ContinuumState& state() { return state_; }
+  const ContinuumState& state() const { return state_; }
+
+  // --- the phases of step(), public so tests can drive one alone ---
+  /// Node masses, internal + gravity forces, velocity from the old stress
+  /// (with upwind convection unless `frozen`).
+  void update_velocity(bool frozen);
+  /// Wall, base and plate constraints, hourglass damping of the free nodes,
+  /// velocity extended to empty nodes.
+  void apply_constraints();
+  /// Stress from the new velocity: objective rotation, elastic increment,
+  /// upwind convection (unless `frozen`), radial return.
+  void update_stress(bool frozen);
+  /// phi (continuity) and level set advected, level set reinitialised every
+  /// numerics.reinit_every steps, fill recomputed. Uses the cell-centre
+  /// velocities of the last update_stress(false) (the velocity does not change
+  /// between the two phases).
+  void transport();
+  /// Non-finite values or runaway velocity: throws NumericalError.
+  void check_solution() const;
+  /// Recomputes dt from the CFL limits (or the forced value numerics.dt).
+  void update_time_step();
+  /// Largest bulk |f_int + m g| / (m g) over unconstrained nodes whose cells are
+  /// all full of connected material (the equilibrium residual), from the forces
+  /// of the last update_velocity().
+  double bulk_residual() const;
+
+ private:
+  /// Cell c carries stress: holds material that is connected (phi >= phi_sep).
+  bool carries_stress(size_t c) const;
+  /// dt from the CFL limits, or numerics.dt when `forced`.
+  void update_time_step(bool forced);
+  /// Fill of every cell from the level set and the plate (solid_fraction_).
+  void recompute_fill();
+  /// solid_fraction_ for the current plate height.
+  void update_solid_fraction();
+  void compute_node_mass();
+  /// Removes a fraction (numerics.hourglass per 0.5 h / c_p of time) of each free node's velocity that
+  /// departs from the linear field of its cells (mass-weighted): the spurious
+  /// zero-strain modes of the Wilkins layout. Linear fields (rigid motion,
+  /// uniform strain rate) are untouched; wall nodes are left to their constraint.
+  void damp_hourglass();
+
+  Scene scene_;
+  Grid grid_;
+  ElasticModuli moduli_;
+  YieldLaw yield_;
+  Boundaries boundaries_;
+  ContinuumState state_;
+  PhaseTimings timings_;
+  std::vector<double> solid_fraction_;  ///< per cell, inside the plate
+  std::vector<double> hourglass_scratch_;
+  std::vector<double> cell_velocity_;  ///< cell-centre velocity of this step, 3 per cell (update_stress)
+  double wave_speed_ = 0;  ///< c_p of the last update_time_step()
+  double mass_floor_ = 0;  ///< node mass below which a node is empty, m
+  int phase_commands_, phase_velocity_, phase_constraints_, phase_stress_, phase_transport_, phase_checks_;
+};
+
+}  // namespace granflow

@@ -1,0 +1,142 @@
+#include "model/continuum/transport.hh"
+
+#include <algorithm>
+
+#include "model/continuum/discrete_operators.hh"
+
+namespace granflow {
+
+std::vector<double> cell_velocities(const Grid& g, const std::vector<double>& node_velocity) {
+  std::vector<double> out(3 * g.cells());
+  for (int k = 0; k < g.nz; ++k)
+    for (int j = 0; j < g.ny; ++j)
+      for (int i = 0; i < g.nx; ++i) {
+        const Eigen::Vector3d u = cell_centre_velocity(g, node_velocity, i, j, k);
+        const size_t c = g.cell(i, j, k);
+        out[3 * c] = u.x();
+        out[3 * c + 1] = u.y();
+        out[3 * c + 2] = u.z();
+      }
+  return out;
+}
+
+void advect_upwind(const Grid& g, const std::vector<double>& cell_velocity, double dt, int components,
+                   std::vector<double>& field, const std::function<bool(size_t)>& active) {
+  const std::vector<double> old = field;
+  const int n = components;
+  for (int k = 0; k < g.nz; ++k)
+    for (int j = 0; j < g.ny; ++j)
+      for (int i = 0; i < g.nx; ++i) {
+        const size_t c = g.cell(i, j, k);
+        if (!active(c)) continue;
+        // Upwind neighbour along each axis, or the cell itself where there is none.
+        auto upwind = [&](double u, int di, int dj, int dk) -> size_t {
+          const int s = u > 0 ? -1 : 1;
+          const int ii = i + s * di, jj = j + s * dj, kk = k + s * dk;
+          if (ii < 0 || ii >= g.nx || kk < 0 || kk >= g.nz) return c;
+          const size_t m = g.cell(ii, g.wrap_y(jj), kk);
+          return active(m) ? m : c;
+        };
+        const double ux = cell_velocity[3 * c], uy = cell_velocity[3 * c + 1], uz = cell_velocity[3 * c + 2];
+        const size_t mx = upwind(ux, 1, 0, 0), mz = upwind(uz, 0, 0, 1);
+        const size_t my = g.ny > 1 ? upwind(uy, 0, 1, 0) : c;
+        for (int q = 0; q < n; ++q) {
+          const double v = old[n * c + q];
+          // u dq/dx upwind = |u| (q_c - q_upwind) / h
+          const double rate = std::abs(ux) * (v - old[n * mx + q]) / g.h + std::abs(uy) * (v - old[n * my + q]) / g.hy +
+                              std::abs(uz) * (v - old[n * mz + q]) / g.h;
+          field[n * c + q] = v - dt * rate;
+        }
+      }
+}
+
+PhiTransportResult advect_phi(const Grid& g, const std::vector<double>& node_velocity, const PhiTransportInput& in,
+                              std::vector<double>& phi) {
+  const std::vector<double> old = phi;
+  auto node_u = [&](int i, int j, int k, int comp) { return node_velocity[3 * g.node(i, j, k) + comp]; };
+  // Face-normal velocity: mean of the 4 nodes of the face.
+  auto ux_face = [&](int i, int j, int k) {  // x-face at x = i h of cell row (j, k)
+    return 0.25 * (node_u(i, j, k, 0) + node_u(i, j + 1, k, 0) + node_u(i, j, k + 1, 0) + node_u(i, j + 1, k + 1, 0));
+  };
+  auto uz_face = [&](int i, int j, int k) {  // z-face at z = k h
+    return 0.25 * (node_u(i, j, k, 2) + node_u(i + 1, j, k, 2) + node_u(i, j + 1, k, 2) + node_u(i + 1, j + 1, k, 2));
+  };
+  auto uy_face = [&](int i, int j, int k) {  // y-face at y = j hy
+    return 0.25 * (node_u(i, j, k, 1) + node_u(i + 1, j, k, 1) + node_u(i, j, k + 1, 1) + node_u(i + 1, j, k + 1, 1));
+  };
+  // Wetted part of a face: the fill formula of level_set.hh at the face.
+  auto wetted = [&](size_t a, size_t b) {
+    return std::clamp(0.5 - 0.5 * (in.level_set[a] + in.level_set[b]) / g.h, 0.0, 1.0);
+  };
+  const double ax = g.hy * g.h, ay = g.h * g.h, az = g.h * g.hy, volume = g.cell_volume(), dt = in.dt;
+  PhiTransportResult result;
+  double& discharged = result.discharged;
+  PhiClampTally& clamps = result.clamps;
+  // Net outflow of solid volume from each cell, accumulated face by face, d^3.
+  std::vector<double> outflow(g.cells(), 0.0);
+  auto flux = [&](size_t low, size_t high, double u, double area) {
+    if (in.plate_before[low] >= 1.0 || in.plate_before[high] >= 1.0) return;  // a face of the solid plate
+    const double upwind = u > 0 ? old[low] : old[high];
+    const double f = u * upwind * wetted(low, high) * area * dt;  // volume moving low -> high
+    outflow[low] += f;
+    outflow[high] -= f;
+  };
+  for (int k = 0; k < g.nz; ++k)
+    for (int j = 0; j < g.ny; ++j)
+      for (int i = 0; i < g.nx; ++i) {
+        const size_t c = g.cell(i, j, k);
+        if (i + 1 < g.nx) flux(c, g.cell(i + 1, j, k), ux_face(i + 1, j, k), ax);
+        if (k + 1 < g.nz) flux(c, g.cell(i, j, k + 1), uz_face(i, j, k + 1), az);
+        if (g.ny > 1) flux(c, g.cell(i, g.wrap_y(j + 1), k), uy_face(i, j + 1, k), ay);
+        if (k == 0) {  // base: outward only, through a face over the slot
+          // (its nodes' velocities already carry the open fractions: boundaries.hh)
+          const double u = uz_face(i, j, 0), open = in.orifice_open(i);
+          if (u < 0 && open > 0) {
+            const double f = -u * old[c] * in.fill_before[c] * az * dt;
+            outflow[c] += f;
+            discharged += f;
+          }
+        }
+        if (k + 1 == g.nz) {  // top: material may leave, nothing enters
+          const double u = uz_face(i, j, g.nz);
+          if (u > 0) outflow[c] += u * old[c] * in.fill_before[c] * az * dt;
+        }
+      }
+  // Solid volume per cell after the fluxes, in units of V. Where the plate
+  // squeezes a cell faster than the fluxes empty it (it closes the cell, or
+  // packs it past phi_max), the excess moves to the cell above.
+  std::vector<double> solid(g.cells());
+  for (size_t c = 0; c < g.cells(); ++c) solid[c] = old[c] * in.fill_before[c] - outflow[c] / volume;
+  for (int k = 0; k < g.nz; ++k)
+    for (int j = 0; j < g.ny; ++j)
+      for (int i = 0; i < g.nx; ++i) {
+        const size_t c = g.cell(i, j, k);
+        const double room = in.phi_max * in.fill_after[c];
+        const bool squeezed = in.plate_after[c] > in.plate_before[c];
+        if (solid[c] <= room || (!squeezed && in.fill_after[c] <= 1e-9)) continue;
+        if (k + 1 < g.nz) {
+          solid[g.cell(i, j, k + 1)] += solid[c] - room;
+        } else {  // the top row: nowhere to go
+          clamps.capped += (solid[c] - room) * volume;
+          ++clamps.capped_cells;
+        }
+        solid[c] = room;
+      }
+  for (size_t c = 0; c < g.cells(); ++c) {
+    if (in.fill_after[c] <= 1e-9) {  // the surface left the cell: what it held leaves the mass
+      if (solid[c] > 0) clamps.stranded += solid[c] * volume;
+      else clamps.floored -= solid[c] * volume;
+      continue;
+    }
+    // Above: no cell left holding material is over its room (the excess moved up or was capped).
+    if (solid[c] < 0) {
+      clamps.floored -= solid[c] * volume;
+      phi[c] = 0.0;
+    } else {  // min: solid == room can divide to one ulp above phi_max
+      phi[c] = std::min(solid[c] / in.fill_after[c], in.phi_max);
+    }
+  }
+  return result;
+}
+
+}  // namespace granflow

@@ -1,0 +1,49 @@
+// YieldLaw: Drucker-Prager plasticity with a packing-fraction dependent
+// friction (DESIGN.md §3) and the optional mu(I) rate dependence (Jop et al.).
+//
+//   p = -tr(sigma)/3,   s = sigma + p I,   tau_bar = sqrt(s:s / 2)
+//   mu_y(phi) = clamp(mu_0 + beta (phi - phi_0), mu_min, mu_max)
+//   mu(I)     = mu_y + (mu_2 - mu_y) / (I_0 / I + 1),  I = gamma_dot d / sqrt(p / rho_s)
+//
+// Stress is Cauchy, tensile positive, m g / d^2.
+#pragma once
+
+#include <Eigen/Core>
+
+#include "model/scene.hh"
+
+namespace granflow {
+
+/// What return_to_yield() did to one cell's stress.
+enum class YieldOutcome {
+  elastic,      ///< inside the yield surface: unchanged
+  plastic,      ///< deviator scaled back onto the yield surface
+  disconnected  ///< p <= 0 or phi < phi_sep: stress set to zero (no tension)
+};
+
+class YieldLaw {
+ public:
+  explicit YieldLaw(const YieldParams& params) : params_(params) {}
+
+  /// Friction coefficient at yield for packing fraction phi, rate-independent part.
+  double mu_y(double phi) const;
+
+  /// Friction coefficient at yield including mu(I) when enabled; shear_rate is
+  /// gamma_dot = sqrt(2 D':D') in 1/tau, pressure p in m g / d^2.
+  double mu(double phi, double shear_rate, double pressure) const;
+
+  /// Radial return of sigma onto the yield surface, in place (see YieldOutcome).
+  YieldOutcome return_to_yield(Eigen::Matrix3d& sigma, double phi, double shear_rate) const;
+
+  const YieldParams& params() const { return params_; }
+
+ private:
+  YieldParams params_;
+};
+
+/// Pressure p = -tr(sigma)/3 (compression positive).
+double pressure(const Eigen::Matrix3d& sigma);
+/// Shear stress magnitude tau_bar = sqrt(s:s / 2) of the deviator s.
+double shear_stress(const Eigen::Matrix3d& sigma);
+
+}  // namespace granflow

@@ -1,0 +1,82 @@
+#include "model/discrete/pair_list.hh"
+
+#include <algorithm>
+
+#include "model/verify.hh"
+
+namespace granflow {
+
+PairList::PairList(double width, double depth, double skin) : skin_(skin), cells_(width, depth, skin) {
+  VERIFY(skin >= 0, "pair list skin must not be negative");
+}
+
+void PairList::build(const Particles& p, std::span<const std::uint8_t> listed) {
+  VERIFY(listed.empty() || listed.size() == p.size(), "listed mask needs one flag per particle");
+  cells_.build(p);
+  const size_t n = cells_.size();
+  all_listed_ = listed.empty();
+  listed_.resize(n);
+  for (size_t s = 0; s < n; ++s) listed_[s] = all_listed_ ? 1 : (listed[cells_.index(s)] != 0);
+  if (!all_listed_) cells_.flag_bins(listed_, bin_flag_);
+  half_i_.clear(), half_j_.clear();
+  const std::uint8_t* keep = listed_.data();
+  cells_.for_each_near_sorted(
+      skin_,
+      [&](uint32_t a, uint32_t b, double, double, double, double, double) {
+        if (keep[a] | keep[b]) half_i_.push_back(a), half_j_.push_back(b);
+      },
+      all_listed_ ? nullptr : bin_flag_.data());
+  // Full CSR rows, each sorted by particle index without comparisons: count,
+  // prefix sum, then fill by taking the particles in index order and appending
+  // each to the rows of its partners (the half list gives both directions).
+  start_.assign(n + 1, 0);
+  for (size_t k = 0; k < half_i_.size(); ++k) ++start_[half_i_[k] + 1], ++start_[half_j_[k] + 1];
+  for (size_t s = 0; s < n; ++s) start_[s + 1] += start_[s];
+  // The unsorted rows first (into neighbour_), then transposed in index order.
+  cursor_.assign(start_.begin(), start_.end() - 1);
+  unsorted_.resize(start_[n]);
+  for (size_t k = 0; k < half_i_.size(); ++k) {
+    unsorted_[cursor_[half_i_[k]]++] = half_j_[k];
+    unsorted_[cursor_[half_j_[k]]++] = half_i_[k];
+  }
+  neighbour_.resize(start_[n]);
+  cursor_.assign(start_.begin(), start_.end() - 1);
+  for (size_t i = 0; i < n; ++i) {
+    const std::uint32_t s = std::uint32_t(cells_.slot(i));
+    for (std::uint32_t k = start_[s]; k < start_[s + 1]; ++k) neighbour_[cursor_[unsorted_[k]]++] = s;
+  }
+  ref_id_.resize(n);
+  for (size_t s = 0; s < n; ++s) ref_id_[s] = p.id[cells_.index(s)];
+  ++builds_;
+}
+
+bool PairList::matches(const Particles& p, std::span<const std::uint8_t> listed) const {
+  if (p.size() != ref_id_.size() || builds_ == 0) return false;
+  if (listed.empty() && !all_listed_) return false;
+  for (size_t s = 0; s < ref_id_.size(); ++s) {
+    const size_t i = cells_.index(s);
+    if (p.id[i] != ref_id_[s]) return false;
+    if (!listed.empty() && listed[i] && !listed_[s]) return false;
+  }
+  return true;
+}
+
+bool PairList::moved_beyond_half_skin(const double* x, const double* y, const double* z) const {
+  const double* rx = cells_.sorted_x().data();
+  const double* ry = cells_.sorted_y().data();
+  const double* rz = cells_.sorted_z().data();
+  const double depth = cells_.depth(), half_depth = 0.5 * depth, limit = 0.25 * skin_ * skin_;
+  const size_t n = size();
+  // Largest squared displacement, branch-free so the loop vectorises.
+  double worst = 0;
+  for (size_t s = 0; s < n; ++s) {
+    const double dx = x[s] - rx[s], dz = z[s] - rz[s];
+    double dy = y[s] - ry[s];
+    dy += (dy < -half_depth ? depth : 0.0) - (dy > half_depth ? depth : 0.0);  // minimum image
+    const double d2 = dx * dx + dy * dy + dz * dz;
+    worst = d2 > worst ? d2 : worst;
+  }
+  return worst > limit;
+}
+
+}  // namespace granflow
