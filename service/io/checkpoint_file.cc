@@ -116,6 +116,7 @@ void write_file(const std::string& path, const Checkpoint& c) {
     write_doubles(parts, "z", d.particles.z);
     write_doubles(parts, "diameter", d.particles.diameter);
     write_array(parts, "id", H5::PredType::NATIVE_INT64, d.particles.id);
+    write_doubles(parts, "fall_speed", d.fall_speed);
     write_doubles(disc, "displacement", d.displacement);
     write_doubles(disc, "unrelaxed_strain", d.unrelaxed_strain);
     std::vector<double> record_time;
@@ -285,6 +286,7 @@ Checkpoint read_file(const std::string& path) {
     d.particles.z = r.doubles(parts, pw, "z", n);
     d.particles.diameter = r.doubles(parts, pw, "diameter", n);
     d.particles.id = r.array<std::int64_t>(parts, pw, "id", H5::PredType::NATIVE_INT64, n);
+    d.fall_speed = r.doubles(parts, pw, "fall_speed", n);
     d.displacement = r.doubles(disc, dw, "displacement", 3 * nodes);
     d.unrelaxed_strain = r.doubles(disc, dw, "unrelaxed_strain", cells);
     const std::vector<double> record_time = r.doubles(disc, dw, "discharge_record_time", -1);

@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <cmath>
 
+#include "model/continuum/level_set.hh"
 #include "model/discrete/cell_strain.hh"
+#include "model/discrete/free_fall.hh"
 #include "model/errors.hh"
 
 namespace granflow {
@@ -37,6 +39,7 @@ CoupledModel::CoupledModel(const Scene& scene, Particles particles)
       continuum_(scene),
       particles_(std::move(particles)),
       relaxation_(walls()),  // continuum_ and scene_ are built before relaxation_
+      landing_(scene.container.width, scene.container.depth, 1.0),
       recycle_state_(std::uint64_t(scene.discrete.recycle_seed)) {
   if (!(discrete_.relaxation > 0 && discrete_.relaxation <= 1)) throw ConfigError("discrete.relaxation must be in (0, 1]");
   if (discrete_.sweeps < 0) throw ConfigError("discrete.sweeps must be >= 0");
@@ -47,7 +50,9 @@ CoupledModel::CoupledModel(const Scene& scene, Particles particles)
   displacement_.assign(3 * g.nodes(), 0.0);
   unrelaxed_strain_.assign(g.cells(), 0.0);
   initial_count_ = particles_.size();
+  fall_speed_.assign(particles_.size(), 0.0);
   for (double d : particles_.diameter) diameter_max_ = std::max(diameter_max_, d);
+  landing_ = LandingSurface(scene.container.width, scene.container.depth, diameter_max_);
   for (std::int64_t id : particles_.id) next_id_ = std::max(next_id_, id + 1);
 }
 
@@ -154,31 +159,55 @@ void CoupledModel::advect() {
   interpolate_nodes(g, displacement_, particles_, moved_);
   choose_relaxed();
   const size_t n = particles_.size();
-  const double rest_distance = discrete_.rest_speed * (continuum_.time() - time_of_discrete_);
+  const double interval = continuum_.time() - time_of_discrete_;
+  const double rest_distance = discrete_.rest_speed * interval;
+  // Particles above the material (free_fall.hh) are not carried: they fall
+  // after the carried ones have moved, onto where those are now.
+  const std::vector<double>& surface = continuum_.level_set();
+  carried_.assign(n, 1);
+  falling_.clear();
+  for (size_t p = 0; p < n; ++p)
+    if (fall_speed_[p] > 0 || level_set_at(g, surface, particles_.x[p], particles_.y[p], particles_.z[p]) > kDetachedHeight)
+      carried_[p] = 0, falling_.push_back(p);
   for (size_t p = 0; p < n; ++p) {
+    if (!carried_[p]) continue;
     const double dx = moved_.x[p], dy = moved_.y[p], dz = moved_.z[p];
     // Not relaxed and at rest: left where it is.
     if (!active_[p] && std::sqrt(dx * dx + dy * dy + dz * dz) < rest_distance) continue;
-    const double r = 0.5 * particles_.diameter[p];
-    double x = particles_.x[p] + dx, y = particles_.y[p] + dy, z = particles_.z[p] + dz;
-    const double x_free = x, z_free = z;
-    x = std::clamp(x, r, w.width - r);  // stopped at the side walls
-    y = std::fmod(y, w.depth);
-    if (y < 0) y += w.depth;
-    const bool over_slot = w.orifice_open && x > w.slot_x0 && x < w.slot_x1;
-    const bool over_plate = w.plate_present && x >= w.plate_x_min && x <= w.plate_x_max;
-    if (over_plate)
-      z = std::max(z, w.plate_z + r);  // particles stay above the plate
-    else if (!over_slot)
-      z = std::max(z, r);  // stopped at the closed base
-    const double push = std::abs(x - x_free) + std::abs(z - z_free);
-    if (push > 0) {
-      ++particle_clamps_.pushed_inside;
-      particle_clamps_.total_push += push;
-      particle_clamps_.largest_push = std::max(particle_clamps_.largest_push, push);
-    }
-    particles_.x[p] = x, particles_.y[p] = y, particles_.z[p] = z;
+    move_inside(p, particles_.x[p] + dx, particles_.y[p] + dy, particles_.z[p] + dz, w);
   }
+  if (falling_.empty()) return;
+  landing_.build(particles_, carried_);
+  for (size_t p : falling_) {
+    const double x = particles_.x[p], y = particles_.y[p], z = particles_.z[p];
+    const double landing_z = landing_.landing_height(particles_, x, y, z, particles_.diameter[p]);
+    const FallResult fall = fall_through_interval(z, fall_speed_[p], interval, scene_.physics.gravity, landing_z);
+    fall_speed_[p] = fall.speed;
+    if (move_inside(p, x, y, fall.z, w)) fall_speed_[p] = 0;  // stopped by the base or the plate: landed there
+    if (!active_[p]) active_[p] = 1, ++last_active_;  // relaxed against what it meets
+  }
+}
+
+bool CoupledModel::move_inside(size_t p, double x, double y, double z, const WallGeometry& w) {
+  const double r = 0.5 * particles_.diameter[p];
+  const double x_free = x, z_free = z;
+  x = std::clamp(x, r, w.width - r);  // stopped at the side walls
+  y = std::fmod(y, w.depth);
+  if (y < 0) y += w.depth;
+  const bool over_slot = w.orifice_open && x > w.slot_x0 && x < w.slot_x1;
+  const bool over_plate = w.plate_present && x >= w.plate_x_min && x <= w.plate_x_max;
+  if (over_plate)
+    z = std::max(z, w.plate_z + r);  // particles stay above the plate
+  else if (!over_slot)
+    z = std::max(z, r);  // stopped at the closed base
+  const double push = std::abs(x - x_free) + std::abs(z - z_free);
+  if (push > 0) {
+    ++particle_clamps_.pushed_inside;
+    particle_clamps_.total_push += push;
+    particle_clamps_.largest_push = std::max(particle_clamps_.largest_push, push);
+  }
+  particles_.x[p] = x, particles_.y[p] = y, particles_.z[p] = z;
+  return z != z_free;
 }
 
 void CoupledModel::remove_discharged() {
@@ -192,11 +221,14 @@ void CoupledModel::remove_discharged() {
     if (discrete_.recycle) {
       recycle(p);
       active_[p] = 1;
+      fall_speed_[p] = 0;
       ++p;
     } else {
       particles_.remove(p);
       active_[p] = active_.back();
       active_.pop_back();
+      fall_speed_[p] = fall_speed_.back();
+      fall_speed_.pop_back();
     }
   }
   if (removed > 0) {
@@ -245,6 +277,7 @@ ModelState CoupledModel::capture() const {
   m.continuum = continuum_.capture();
   DiscreteState& d = m.discrete.emplace();
   d.particles = particles_;
+  d.fall_speed = fall_speed_;
   d.displacement = displacement_;
   d.unrelaxed_strain = unrelaxed_strain_;
   d.steps_since_discrete = steps_since_discrete_;
@@ -270,12 +303,13 @@ void CoupledModel::restore(const ModelState& m) {
     throw DataError("discrete arrays 'displacement' / 'unrelaxed_strain' do not match the scene's grid");
   const Particles& p = d.particles;
   const size_t n = p.size();
-  if (p.y.size() != n || p.z.size() != n || p.diameter.size() != n || p.id.size() != n)
+  if (p.y.size() != n || p.z.size() != n || p.diameter.size() != n || p.id.size() != n || d.fall_speed.size() != n)
     throw DataError("particle arrays of different lengths");
   if (d.initial_count < 0 || d.last_active < 0 || d.discharged < 0 || d.discrete_steps < 0)
     throw DataError("negative discrete counter");
   continuum_.restore(m.continuum);
   particles_ = p;
+  fall_speed_ = d.fall_speed;
   displacement_ = d.displacement;
   unrelaxed_strain_ = d.unrelaxed_strain;
   active_.clear();

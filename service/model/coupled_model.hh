@@ -2,7 +2,9 @@
 // The continuum (ContinuumSolver) steps; the displacement it makes (sum of
 // u dt at the nodes) accumulates, and at each discrete step the particles
 //   1. advect: each moves by the accumulated displacement interpolated to it,
-//      stopped at the walls, the closed base and the plate;
+//      stopped at the walls, the closed base and the plate; a particle above
+//      the material falls under gravity until it lands on the particles the
+//      continuum carries (free_fall.hh);
 //   2. relax: overlaps are pushed apart (OverlapRelaxation);
 //   3. deposit: those that fell through the open slot (centre below the base)
 //      are removed and counted (or recycled onto the free surface); the
@@ -23,6 +25,7 @@
 #include "model/continuum/continuum_solver.hh"
 #include "model/discrete/deposition.hh"
 #include "model/discrete/discrete_params.hh"
+#include "model/discrete/free_fall.hh"
 #include "model/model_state.hh"
 #include "model/discrete/overlap_relaxation.hh"
 #include "model/discrete/particles.hh"
@@ -90,6 +93,9 @@ class CoupledModel {
   /// Moves the particles by the accumulated displacement, stopped at walls
   /// (with skip_rest: the relaxed ones and those not at rest).
   void advect();
+  /// Puts particle p at (x, y, z) stopped at the side walls, the closed base
+  /// and the plate (counted in particle_clamps_), y wrapped; whether z was stopped.
+  bool move_inside(size_t p, double x, double y, double z, const WallGeometry& w);
   /// Removes (or recycles) particles whose centre fell below the base.
   void remove_discharged();
   /// Puts particle n back on the free surface at a pseudo-random x.
@@ -102,6 +108,7 @@ class CoupledModel {
   ContinuumSolver continuum_;
   Particles particles_;
   OverlapRelaxation relaxation_;
+  LandingSurface landing_;             ///< the carried particles falling ones land on (rebuilt when any falls)
   std::unique_ptr<WorkerPool> pool_;   ///< the relaxation's threads (null: the caller's only)
   PhaseTimings timings_;
   int phase_advect_, phase_relax_, phase_deposit_;
@@ -114,6 +121,9 @@ class CoupledModel {
   double diameter_max_ = 1.0;          ///< largest particle diameter at t = 0, d
   std::vector<double> solid_;          ///< deposited solid fraction per cell
   ParticleVectors moved_;              ///< interpolated displacement per particle, d
+  std::vector<std::uint8_t> carried_;  ///< per particle: moved by the continuum at this discrete step (scratch)
+  std::vector<size_t> falling_;        ///< particles above the material at this discrete step (scratch)
+  std::vector<double> fall_speed_;     ///< per particle: downward speed of a free fall above the surface, d / tau (0: carried by the continuum)
   long steps_since_discrete_ = 0;
   double time_of_discrete_ = 0.0;      ///< tau
   double max_node_displacement_ = 0.0; ///< d

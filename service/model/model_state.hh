@@ -37,6 +37,7 @@ struct ContinuumSolverState {
 /// The discrete phase of the coupled model (CoupledModel's members).
 struct DiscreteState {
   Particles particles;                 ///< in storage order (the order the relaxation and removal see)
+  std::vector<double> fall_speed;      ///< per particle: downward speed of a free fall above the surface, d / tau
   std::vector<double> displacement;    ///< accumulated sum of u dt per node since the last discrete step, 3 per node, d
   std::vector<double> unrelaxed_strain;  ///< per cell: strain accumulated since the cell was last relaxed (sum of |sym grad D| per interval)
   long steps_since_discrete = 0;       ///< continuum steps since the last discrete step
