@@ -79,7 +79,7 @@ endfunction()
 # The command path under attack: a hostile flood through real DDS to a
 # recording granflowd. 5000 commands here; the 1e5 run on demand
 # (GRANFLOW_FUZZ_COMMANDS, the file's head).
-granflow_serial_daemon_tests(granflow_command_fuzz_tests command_fuzz_test.cc 180 granflow_dds)
+granflow_serial_daemon_tests(granflow_command_fuzz_tests command_fuzz_test.cc 400 granflow_dds)
 # granflowd --metrics scraped by the real Prometheus server (Debian's
 # prometheus), a granctl command counted.
 granflow_serial_daemon_tests(granflow_daemon_metrics_tests daemon_metrics_test.cc 120

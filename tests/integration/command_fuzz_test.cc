@@ -13,7 +13,7 @@
 // publishes Status and FieldFrames, and stops with exit 0 on SIGTERM.
 //
 // Count and time are bounded (environment): GRANFLOW_FUZZ_COMMANDS (default
-// 5000), GRANFLOW_FUZZ_SECONDS (default 60: not sending everything within it
+// 1e5, the count: ~25 s), GRANFLOW_FUZZ_SECONDS (default 300: not sending everything within it
 // fails), GRANFLOW_FUZZ_SEED (default 13), GRANFLOW_FUZZ_BURST (default 1000
 // commands between two syncs), GRANFLOW_FUZZ_DAEMON_LOG (the daemon's
 // --log-level, default info). The report (commands per second,
@@ -291,8 +291,8 @@ using Key = std::pair<std::string, uint64_t>;
 Key key_of(const granflow::BoundaryCommand& c) { return {c.source().substr(0, c.source().find('\0')), c.seq()}; }
 
 TEST(CommandFuzz, AHostileFloodIsAnsweredOneAckEachAndChangesOnlyWhatItMay) {
-  const long count = env_long("GRANFLOW_FUZZ_COMMANDS", 5000);
-  const double time_limit = static_cast<double>(env_long("GRANFLOW_FUZZ_SECONDS", 60));
+  const long count = env_long("GRANFLOW_FUZZ_COMMANDS", 100000);
+  const double time_limit = static_cast<double>(env_long("GRANFLOW_FUZZ_SECONDS", 300));
   const uint64_t seed = static_cast<uint64_t>(env_long("GRANFLOW_FUZZ_SEED", 13));
   TempDir tmp;
   const std::string recording = tmp.path() + "/fuzz.h5";
