@@ -18,6 +18,8 @@ packages=(
   paraview python3-paraview python3-h5py   # tests: ParaView's XDMF readers load the session sidecar (~130 MB download, ~700 MB installed)
   libcpp-httplib-dev nlohmann-json3-dev   # granview (HTTP server, command JSON)
   libsystemd-dev prometheus-cpp-dev   # granflowd: sd_notify (Type=notify, watchdog), --metrics
+  libssl-dev openssl   # DDS-Security: the participants check their [dds.security] files; deploy/pki/make-pki.sh
+  tcpdump   # tests only: the security test captures loopback traffic (nothing readable when secured)
   systemd prometheus   # tests only: systemd-analyze verify of the unit file; a real Prometheus scrapes --metrics
   chromium chromium-driver python3-selenium   # tests only: granview's browser test (~77 s to install)
   python3-matplotlib lammps   # benchmarks: tests/bench/sweep_runtime_error.py (plot; --lammps); the browser test's reference viridis

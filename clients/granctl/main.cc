@@ -9,7 +9,8 @@
 //
 // Exit codes: 0 accepted (or printed), 1 rejected by the daemon or
 // granreplay (reason printed), 69 no daemon (granreplay for `replay`) of the
-// unit matched or answered within --timeout,
+// unit matched or answered within --timeout, 77 the DDS-Security permissions
+// of --dds-config do not allow it (e.g. a viewer's command),
 // 64 bad command line, 78 bad --dds-config, 70 anything else. docs/granctl.md.
 #include <cstdio>
 #include <exception>
@@ -126,7 +127,7 @@ int main(int argc, char** argv) {
                "(DEM units: d, tau, sqrt(g d))."};
   app.footer(
       "Exit codes: 0 accepted/printed, 1 rejected (reason printed), 69 no daemon matched or answered within "
-      "--timeout, 64 usage, 78 bad --dds-config.\nExample: granctl --unit silo orifice open --width 6");
+      "--timeout, 77 not permitted by the DDS-Security permissions, 64 usage, 78 bad --dds-config.\nExample: granctl --unit silo orifice open --width 6");
   GranctlOptions options;
   add_command_line(app, options);
   try {
@@ -138,6 +139,12 @@ int main(int argc, char** argv) {
   try {
     finish_options(app, options);
     return run(options);
+  } catch (const granflow::dds::PermissionDenied& e) {
+    // A secured granctl whose permissions refuse the topic (a viewer's
+    // command): said at once, not after --timeout (EX_NOPERM).
+    if (options.json) print(unavailable_json(options.unit, "not_permitted", e.what()));
+    std::fprintf(stderr, "granctl: %s\n", e.what());
+    return 77;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "granctl: %s\n", e.what());
     return granflow::exit_code(e);

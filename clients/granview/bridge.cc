@@ -59,7 +59,14 @@ std::vector<std::string> Bridge::unit_names() const {
 }
 
 void Bridge::add_unit(const std::string& name) {
-  auto feed = std::make_shared<UnitFeed>(*participant_, name);
+  std::shared_ptr<UnitFeed> feed;
+  try {
+    feed = std::make_shared<UnitFeed>(*participant_, name, !options_.read_only);
+  } catch (const dds::PermissionDenied& e) {
+    // A viewer's identity (DDS-Security): the unit is shown, its commands refused (403).
+    spdlog::warn("granview: unit {}: {}; its commands are refused", name, e.what());
+    feed = std::make_shared<UnitFeed>(*participant_, name, false);
+  }
   std::lock_guard lock(units_mutex_);
   units_.emplace(name, std::move(feed));
 }

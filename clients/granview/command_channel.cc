@@ -33,7 +33,12 @@ std::string granview_source() {
 CommandChannel::CommandChannel(dds::Participant& participant, std::string unit)
     : participant_(participant), unit_(std::move(unit)), source_(granview_source()) {
   acks_ = participant_.create_reader(unit_, dds::TopicKind::ack);
-  commands_ = participant_.create_writer(unit_, dds::TopicKind::command);
+  try {
+    commands_ = participant_.create_writer(unit_, dds::TopicKind::command);
+  } catch (...) {  // e.g. dds::PermissionDenied: no half-made channel left behind
+    participant_.delete_reader(acks_);
+    throw;
+  }
 }
 
 CommandChannel::~CommandChannel() {

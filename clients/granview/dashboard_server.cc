@@ -184,7 +184,9 @@ void DashboardServer::post_command(const std::string& unit, const httplib::Reque
     return fail(response, 400, e.what());
   }
   const auto feed = bridge_.unit(unit);
-  const CommandResult result = feed->commands().send(command, options_.command_timeout);
+  if (!feed->commands())
+    return fail(response, 403, "granview's DDS-Security permissions do not allow commands (a viewer identity)");
+  const CommandResult result = feed->commands()->send(command, options_.command_timeout);
   JsonObject j;
   j.add("result", outcome_name(result.outcome))
       .add("unit", unit)

@@ -39,8 +39,10 @@ std::string sse_event(const std::string& name, const std::string& json) {
   return "event: " + name + "\ndata: " + json + "\n\n";
 }
 
-UnitFeed::UnitFeed(dds::Participant& participant, std::string unit)
-    : participant_(participant), name_(std::move(unit)), commands_(participant, name_) {
+UnitFeed::UnitFeed(dds::Participant& participant, std::string unit, bool with_commands)
+    : participant_(participant),
+      name_(std::move(unit)),
+      commands_(with_commands ? std::make_unique<CommandChannel>(participant, name_) : nullptr) {
   fields_ = participant_.create_reader(name_, dds::TopicKind::fields);
   status_ = participant_.create_reader(name_, dds::TopicKind::status);
   state_ = participant_.create_reader(name_, dds::TopicKind::state);

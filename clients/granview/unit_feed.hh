@@ -19,8 +19,10 @@ namespace granflow::granview {
 
 class UnitFeed {
  public:
-  /// Creates the unit's readers and command channel on `participant`.
-  UnitFeed(dds::Participant& participant, std::string unit);
+  /// Creates the unit's readers and, `with_commands`, its command channel on
+  /// `participant` (throws dds::PermissionDenied if the DDS-Security
+  /// permissions refuse the command writer).
+  UnitFeed(dds::Participant& participant, std::string unit, bool with_commands);
   ~UnitFeed();
   UnitFeed(const UnitFeed&) = delete;
   UnitFeed& operator=(const UnitFeed&) = delete;
@@ -38,7 +40,8 @@ class UnitFeed {
   std::string status_json() const;
   std::string history_json() const { return history_.json(name_); }
 
-  CommandChannel& commands() { return commands_; }
+  /// The command channel; null when made without (--read-only, or not permitted).
+  CommandChannel* commands() { return commands_.get(); }
 
  private:
   dds::Participant& participant_;
@@ -46,7 +49,7 @@ class UnitFeed {
   eprosima::fastdds::dds::DataReader* fields_ = nullptr;
   eprosima::fastdds::dds::DataReader* status_ = nullptr;
   eprosima::fastdds::dds::DataReader* state_ = nullptr;
-  CommandChannel commands_;
+  std::unique_ptr<CommandChannel> commands_;
   StatusHistory history_;
   mutable std::mutex json_mutex_;
   std::string state_json_, status_json_;

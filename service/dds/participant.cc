@@ -53,7 +53,12 @@ Locator_t udp_locator(const std::string& address) {
 /// discovery replaced from `config` (DESIGN.md §4: loopback unless named).
 fdds::DomainParticipantQos participant_qos(const std::string& name, const TransportConfig& config) {
   fdds::DomainParticipantQos qos = fdds::DomainParticipantFactory::get_instance()->get_default_participant_qos();
-  qos.name(name);
+  // Participant discovery (SPDP) is never encrypted, not even by DDS-Security:
+  // a secured participant announces no unit, host or pid.
+  qos.name(config.security.enabled() ? "granflow" : name);
+  if (config.security.enabled())
+    for (const auto& [key, value] : security_properties(config.security))
+      qos.properties().properties().emplace_back(key, value);
   auto& transport = qos.transport();
   transport.use_builtin_transports = false;
   transport.user_transports.clear();
@@ -113,12 +118,16 @@ void load_profiles(const std::string& explicit_file) {
 
 Participant::Participant(int domain, const std::string& name, const TransportConfig& config,
                          fdds::DomainParticipantListener* discovery)
-    : domain_(domain) {
+    : domain_(domain), permissions_(config.security.permissions) {
   validate_domain_id(domain);
   validate(config);
   load_profiles(config.profiles_file);
   participant_ = fdds::DomainParticipantFactory::get_instance()->create_participant(
       static_cast<fdds::DomainId_t>(domain), participant_qos(name, config), discovery, fdds::StatusMask::none());
+  if (!participant_ && config.security.enabled())
+    throw ConfigError(fmt::format("DDS-Security: Fast DDS refused the secured participant on domain {} (its log "
+                                  "says why; the files passed the checks: is domain {} in the governance and the "
+                                  "permissions '{}'?)", domain, domain, config.security.permissions));
   if (!participant_) throw std::runtime_error(fmt::format("DDS: cannot create a participant on domain {}", domain));
   try {
     register_types(*participant_);
@@ -154,6 +163,9 @@ fdds::Topic* Participant::topic(const std::string& unit, TopicKind kind) {
 fdds::DataWriter* Participant::create_writer(const std::string& unit, TopicKind kind,
                                              fdds::DataWriterListener* listener) {
   fdds::DataWriter* writer = publisher_->create_datawriter(topic(unit, kind), writer_qos(kind), listener);
+  if (!writer && !permissions_.empty())
+    throw PermissionDenied(fmt::format("DDS-Security: the permissions '{}' do not allow publishing on {} "
+                                       "(Fast DDS refused the writer)", permissions_, topic_name(unit, kind)));
   if (!writer) throw std::runtime_error(fmt::format("DDS: cannot create a writer on {}", topic_name(unit, kind)));
   return writer;
 }
@@ -161,6 +173,9 @@ fdds::DataWriter* Participant::create_writer(const std::string& unit, TopicKind 
 fdds::DataReader* Participant::create_reader(const std::string& unit, TopicKind kind,
                                              fdds::DataReaderListener* listener) {
   fdds::DataReader* reader = subscriber_->create_datareader(topic(unit, kind), reader_qos(kind), listener);
+  if (!reader && !permissions_.empty())
+    throw PermissionDenied(fmt::format("DDS-Security: the permissions '{}' do not allow subscribing to {} "
+                                       "(Fast DDS refused the reader)", permissions_, topic_name(unit, kind)));
   if (!reader) throw std::runtime_error(fmt::format("DDS: cannot create a reader on {}", topic_name(unit, kind)));
   return reader;
 }

@@ -16,12 +16,20 @@
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 #include <map>
+#include <stdexcept>
 #include <string>
 
 #include "dds/topic_names.hh"
 #include "dds/transport_config.hh"
 
 namespace granflow::dds {
+
+/// A DDS-Security permissions document does not let this participant publish
+/// or subscribe on a topic (Fast DDS refused the writer or reader). granctl
+/// exits 77 (EX_NOPERM) on it.
+struct PermissionDenied : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
 
 /// Loads the XML profiles Fast DDS would load on its own (the file named by
 /// FASTRTPS_DEFAULT_PROFILES_FILE) and `explicit_file` if not empty, checking
@@ -40,6 +48,9 @@ class Participant {
   /// Fast DDS refuses an entity. `discovery`, if given, is installed at
   /// creation (so it sees every remote endpoint) with no status mask: it
   /// gets discovery callbacks only (e.g. granview --all finding units).
+  /// With config.security set, every file is checked first and a participant
+  /// Fast DDS refuses is a ConfigError too (never an insecure fallback); a
+  /// secured participant is named "granflow" whatever `name` says.
   Participant(int domain, const std::string& name, const TransportConfig& config,
               eprosima::fastdds::dds::DomainParticipantListener* discovery = nullptr);
   ~Participant();
@@ -48,6 +59,7 @@ class Participant {
 
   /// A writer on `unit`'s topic `kind` with the topic's QoS (topic_qos.hh).
   /// Owned by the participant (deleted with it, or by delete_writer).
+  /// Throws PermissionDenied when secured and Fast DDS refuses it.
   eprosima::fastdds::dds::DataWriter* create_writer(
       const std::string& unit, TopicKind kind, eprosima::fastdds::dds::DataWriterListener* listener = nullptr);
   /// A reader on `unit`'s topic `kind` with the topic's QoS.
@@ -64,6 +76,7 @@ class Participant {
   eprosima::fastdds::dds::Topic* topic(const std::string& unit, TopicKind kind);
 
   int domain_;
+  std::string permissions_;  ///< the permissions document when secured, else empty
   eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
   eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
   eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;

@@ -2,8 +2,12 @@
 
 #include <arpa/inet.h>
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <toml++/toml.h>
+
+#include <algorithm>
+#include <filesystem>
 
 #include "model/errors.hh"
 
@@ -28,6 +32,28 @@ std::vector<std::string> string_list(const toml::node& node, const std::string& 
   return out;
 }
 
+/// The [dds.security] table: every file named, each path made absolute
+/// against `base` (the TOML file's directory).
+SecurityFiles security_files(const toml::node& node, const std::filesystem::path& base, const std::string& where) {
+  const auto* table = node.as_table();
+  if (!table) throw ConfigError(where + ": must be a table ([dds.security])");
+  const auto& keys = security_file_keys();
+  SecurityFiles files;
+  for (const auto& [key, value] : *table) {
+    const std::string name(key.str());
+    if (std::find(keys.begin(), keys.end(), name) == keys.end())
+      throw ConfigError(fmt::format("{}.{}: unknown key (known: {})", where, name, fmt::join(keys, ", ")));
+    const auto path = value.value<std::string>();
+    if (!path || !value.is_string() || path->empty())
+      throw ConfigError(fmt::format("{}.{}: must be a file name", where, name));
+    security_file(files, name) = (base / *path).lexically_normal().string();
+  }
+  for (const auto& key : keys)
+    if (security_file(files, key).empty())
+      throw ConfigError(fmt::format("{}: missing key {} (DDS-Security needs all of: {})", where, key, fmt::join(keys, ", ")));
+  return files;
+}
+
 }  // namespace
 
 void validate(const TransportConfig& config) {
@@ -39,6 +65,7 @@ void validate(const TransportConfig& config) {
     throw ConfigError(fmt::format("dds.participant_slots: {} is outside 1..120", config.participant_slots));
   if (config.shared_memory && config.shm_segment_bytes < (1u << 20))
     throw ConfigError("dds.shm_segment_mib: must be at least 1");
+  if (config.security.enabled()) check_security_files(config.security);
 }
 
 TransportConfig read_transport_config(const std::string& path) {
@@ -75,9 +102,11 @@ TransportConfig read_transport_config(const std::string& path) {
       const auto file_name = value.value<std::string>();
       if (!file_name) throw ConfigError(where + ": must be a string");
       config.profiles_file = *file_name;
+    } else if (name == "security") {
+      config.security = security_files(value, std::filesystem::absolute(path).parent_path(), where);
     } else {
       throw ConfigError(fmt::format("{}: unknown key (known: interfaces, discovery_peers, participant_slots, "
-                                    "shm_segment_mib, shared_memory, profiles_file)", where));
+                                    "shm_segment_mib, shared_memory, profiles_file, security)", where));
     }
   }
   try {

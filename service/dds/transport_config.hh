@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "dds/security_files.hh"
+
 namespace granflow::dds {
 
 struct TransportConfig {
@@ -27,15 +29,21 @@ struct TransportConfig {
   /// Optional Fast DDS XML profiles file (QoS); it can never turn the
   /// built-in transports back on: transports are always set from this config.
   std::string profiles_file;
+  /// DDS-Security ([dds.security]): authenticated, access-controlled and
+  /// encrypted participants when set; off by default.
+  SecurityFiles security;
 };
 
 /// Reads a TransportConfig from a TOML file with a [dds] table
 /// (keys interfaces, discovery_peers, participant_slots, shm_segment_mib,
-/// shared_memory, profiles_file). Throws ConfigError naming file, key and problem.
+/// shared_memory, profiles_file) and an optional [dds.security] table (all
+/// six files of SecurityFiles; relative paths are relative to the TOML file's
+/// directory). Throws ConfigError naming file, key and problem.
 TransportConfig read_transport_config(const std::string& path);
 
-/// Checks the values (IPv4 literals, slots 1..120, segment >= 1 MiB);
-/// throws ConfigError saying what is wrong.
+/// Checks the values (IPv4 literals, slots 1..120, segment >= 1 MiB) and,
+/// when security is set, its files (check_security_files); throws
+/// ConfigError saying what is wrong.
 void validate(const TransportConfig& config);
 
 }  // namespace granflow::dds

@@ -4,7 +4,10 @@
 //            fields of its continuum; --scene for another grid) from a child
 //            process to this one: latency p50/p99 at the daemon's 10 Hz
 //            (source timestamp to take, same host clock) and frames per
-//            second flat out (each acknowledged before the next is written).
+//            second flat out (each acknowledged before the next is written);
+//            unsecured, then secured with DDS-Security (a PKI that
+//            deploy/pki/make-pki.sh makes in a temp dir: publisher as
+//            granflowd, subscriber as viewer), side by side.
 //   daemon   granflowd on a scene for some wall seconds: real-time factor and
 //            tau per second from its Status, its CPU use (and at rest: the
 //            CPU of the idle daemon).
@@ -35,6 +38,8 @@
 #include "io/scene_file.hh"
 #include "support/child_process.hh"
 #include "support/dds_domains.hh"
+#include "support/process.hh"
+#include "support/temp_dir.hh"
 
 namespace fdds = eprosima::fastdds::dds;
 using Clock = std::chrono::steady_clock;
@@ -45,8 +50,14 @@ const int kDomain = granflow::test::dds_domain::bench_frames;
 
 double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
+/// The transports (and security) of `dds_config`; the defaults (shared memory + UDP) for "".
+granflow::dds::TransportConfig transport(const std::string& dds_config) {
+  return dds_config.empty() ? granflow::dds::TransportConfig{} : granflow::dds::read_transport_config(dds_config);
+}
+
 /// The child: publishes the seed silo's FieldFrame `count` times at `hz` (0 = flat out).
-int publish(const std::string& scene_path, std::vector<std::string> sets, int count, double hz) {
+int publish(const std::string& scene_path, std::vector<std::string> sets, int count, double hz,
+            const std::string& dds_config) {
   sets.push_back("discrete.enabled=false");  // the grid and its fields; no packing needed
   granflow::Scene scene = granflow::load_scene(scene_path, sets);
   granflow::RunModel model(scene);
@@ -54,7 +65,7 @@ int publish(const std::string& scene_path, std::vector<std::string> sets, int co
   granflow::FieldFrame frame;
   granflow::dds::fill_field_frame(frame, "bench", model.continuum().grid(), model.frame(velocity));
 
-  granflow::dds::Participant participant(kDomain, "bench_publisher", granflow::dds::TransportConfig{});
+  granflow::dds::Participant participant(kDomain, "bench_publisher", transport(dds_config));
   fdds::DataWriter* writer = participant.create_writer("bench", granflow::dds::TopicKind::fields);
   fdds::PublicationMatchedStatus matched{};
   for (int i = 0; i < 3000 && matched.current_count == 0; ++i) {
@@ -85,12 +96,17 @@ struct Received {
   size_t bytes = 0;
 };
 
+/// The --dds-config files of one run: none (unsecured), or a PKI's roles.
+struct Security {
+  std::string publisher, subscriber;
+};
+
 Received receive(const std::string& self, const std::string& scene, const std::vector<std::string>& sets, int count,
-                 double hz) {
-  granflow::dds::Participant participant(kDomain, "bench_subscriber", granflow::dds::TransportConfig{});
+                 double hz, const Security& security) {
+  granflow::dds::Participant participant(kDomain, "bench_subscriber", transport(security.subscriber));
   fdds::DataReader* reader = participant.create_reader("bench", granflow::dds::TopicKind::fields);
   std::vector<std::string> argv{self, "publish", "--scene", scene, "--count", std::to_string(count), "--hz",
-                                std::to_string(hz)};
+                                std::to_string(hz), "--dds-config", security.publisher};
   for (const auto& s : sets) argv.insert(argv.end(), {"--set", s});
   granflow::test::ChildProcess child(argv);
   Received r;
@@ -129,17 +145,30 @@ double percentile(std::vector<double> v, double p) {
 }
 
 int frames(const std::string& self, const std::string& scene, const std::vector<std::string>& sets) {
-  const Received paced = receive(self, scene, sets, 100, 10.0);
-  std::printf("frames at 10 Hz: %ld of 100 received, %.3g MB each; latency p50 %.3f ms, p99 %.3f ms, max %.3f ms\n",
-              paced.frames, paced.bytes / 1e6, percentile(paced.latency_ms, 0.5), percentile(paced.latency_ms, 0.99),
-              percentile(paced.latency_ms, 1.0));
-  const Received flat = receive(self, scene, sets, 500, 0.0);
-  std::printf("frames flat out (each acknowledged before the next): %ld of 500 received, %.1f frames/s (%.0f MB/s); latency "
-              "p50 %.3f ms, p99 %.3f ms\n",
-              flat.frames, flat.seconds > 0 ? (flat.frames - 1) / flat.seconds : 0.0,
-              flat.seconds > 0 ? (flat.frames - 1) * flat.bytes / flat.seconds / 1e6 : 0.0,
-              percentile(flat.latency_ms, 0.5), percentile(flat.latency_ms, 0.99));
-  return paced.frames > 0 && flat.frames > 0 ? 0 : 1;
+  granflow::test::TempDir tmp;
+  const auto pki = granflow::test::run_process({GRANFLOW_SOURCE_DIR "/deploy/pki/make-pki.sh", tmp.file("pki")});
+  if (pki.exit_code != 0) {
+    std::fprintf(stderr, "make-pki.sh failed: %s\n", pki.err.c_str());
+    return 1;
+  }
+  const std::vector<std::pair<const char*, Security>> runs{
+      {"unsecured", {}}, {"secured", {tmp.file("pki/granflowd.toml"), tmp.file("pki/viewer.toml")}}};
+  bool ok = true;
+  for (const auto& [name, security] : runs) {
+    const Received paced = receive(self, scene, sets, 100, 10.0, security);
+    std::printf("%-9s frames at 10 Hz: %ld of 100 received, %.3g MB each; latency p50 %.3f ms, p99 %.3f ms, max %.3f ms\n",
+                name, paced.frames, paced.bytes / 1e6, percentile(paced.latency_ms, 0.5),
+                percentile(paced.latency_ms, 0.99), percentile(paced.latency_ms, 1.0));
+    const Received flat = receive(self, scene, sets, 500, 0.0, security);
+    std::printf("%-9s frames flat out (each acknowledged before the next): %ld of 500 received, %.1f frames/s (%.0f MB/s); "
+                "latency p50 %.3f ms, p99 %.3f ms\n",
+                name, flat.frames, flat.seconds > 0 ? (flat.frames - 1) / flat.seconds : 0.0,
+                flat.seconds > 0 ? (flat.frames - 1) * flat.bytes / flat.seconds / 1e6 : 0.0,
+                percentile(flat.latency_ms, 0.5), percentile(flat.latency_ms, 0.99));
+    std::fflush(stdout);
+    ok = ok && paced.frames > 0 && flat.frames > 0;
+  }
+  return ok ? 0 : 1;
 }
 
 int daemon(const std::string& granflowd, const std::string& scene, const std::vector<std::string>& sets,
@@ -225,7 +254,9 @@ int main(int argc, char** argv) {
   pub->add_option("--count", count);
   pub->add_option("--hz", hz);
   pub->add_option("--set", sets);
-  CLI::App* fr = app.add_subcommand("frames", "FieldFrames of the seed silo grid between two processes");
+  std::string dds_config;
+  pub->add_option("--dds-config", dds_config);
+  CLI::App* fr = app.add_subcommand("frames", "FieldFrames of the seed silo grid between two processes, unsecured and with DDS-Security");
   fr->add_option("--scene", scene, "Scene whose grid the frames have")->capture_default_str();
   fr->add_option("--set", sets, "Scene overrides (e.g. grid.y_layers=8 for a deeper grid)");
   std::string pace = "realtime";
@@ -245,7 +276,7 @@ int main(int argc, char** argv) {
   st->add_option("--seconds", seconds, "How long to listen")->capture_default_str();
   CLI11_PARSE(app, argc, argv);
   if (st->parsed()) return status(unit, domain, seconds);
-  if (pub->parsed()) return publish(scene, sets, count, hz);
+  if (pub->parsed()) return publish(scene, sets, count, hz, dds_config);
   if (fr->parsed()) return frames(argv[0], scene, sets);
   return daemon(GRANFLOWD_BIN, scene, sets, pace, seconds, idle);
 }

@@ -85,6 +85,25 @@ granflow_serial_daemon_tests(granflow_command_fuzz_tests command_fuzz_test.cc 18
 granflow_serial_daemon_tests(granflow_daemon_metrics_tests daemon_metrics_test.cc 120
   PkgConfig::CPP_HTTPLIB nlohmann_json::nlohmann_json fmt::fmt)
 
+# DDS-Security (issue 13, item 1): granflowd secured by a PKI from
+# deploy/pki/make-pki.sh, granctl as operator, viewer and without
+# certificates; bad files; a tcpdump capture on lo (Debian's tcpdump).
+find_package(OpenSSL REQUIRED)
+add_executable(granflow_dds_security_tests dds_security_test.cc)
+target_compile_definitions(granflow_dds_security_tests PRIVATE
+  GRANFLOWD_BIN="$<TARGET_FILE:granflowd>"
+  GRANCTL_BIN="$<TARGET_FILE:granctl>"
+  GRANVIEW_BIN="$<TARGET_FILE:granview>"
+  GRANREPLAY_BIN="$<TARGET_FILE:granreplay>"
+  GRANFLOW_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+target_link_libraries(granflow_dds_security_tests PRIVATE granflow_dds granflow_test_support OpenSSL::Crypto
+  GTest::gtest_main)
+add_dependencies(granflow_dds_security_tests granflowd granctl granview granreplay)
+set_target_properties(granflow_dds_security_tests PROPERTIES
+  CROSSCOMPILING_EMULATOR ${CMAKE_SOURCE_DIR}/deploy/netns-launch)
+gtest_discover_tests(granflow_dds_security_tests DISCOVERY_MODE PRE_TEST
+  PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE LABELS "integration;dds")
+
 # granflowd restored from a checkpoint that `granflow run` wrote (issue 6).
 add_executable(granflow_daemon_checkpoint_tests daemon_checkpoint_test.cc)
 target_compile_definitions(granflow_daemon_checkpoint_tests PRIVATE

@@ -23,7 +23,14 @@ inline constexpr int daemon_fuzz = 119;  // tests/integration/command_fuzz_test.
 inline constexpr int daemon_systemd = 120;  // tests/integration/daemon_systemd_test.cc
 inline constexpr int daemon_restore_latest = 121;
 inline constexpr int daemon_metrics = 122;  // tests/integration/daemon_metrics_test.cc
-inline constexpr int bench_frames = 130;
+inline constexpr int bench_frames = 130;  // and its secured run
+
+// DDS-Security (tests/integration/dds_security_test.cc).
+inline constexpr int security_unauthenticated = 123;
+inline constexpr int security_viewer = 124;
+inline constexpr int security_operator = 125;
+inline constexpr int security_bad_files = 126;
+inline constexpr int security_capture = 127;
 
 // granflowd restored from a checkpoint (tests/integration/daemon_checkpoint_test.cc).
 inline constexpr int daemon_checkpoint_restore = 170;
