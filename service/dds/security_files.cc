@@ -14,6 +14,7 @@
 #include <cerrno>
 #include <cstring>
 #include <ctime>
+#include <filesystem>
 #include <fstream>
 #include <memory>
 #include <sstream>
@@ -58,6 +59,7 @@ std::string openssl_errors() {
 /// The whole file, or a ConfigError saying why it cannot be read.
 std::string read_all(const File& file) {
   if (file.path.empty()) file.fail("missing (empty path)");
+  if (std::filesystem::is_directory(file.path)) file.fail("cannot read it (Is a directory)");
   std::ifstream in(file.path, std::ios::binary);
   if (!in) file.fail(fmt::format("cannot read it ({})", std::strerror(errno)));
   std::ostringstream text;

@@ -101,11 +101,15 @@ void wait_until_serving(const std::string& unit, int domain, ChildProcess& daemo
   ASSERT_EQ(r.result.exit_code, 0) << r.result.err << "\ndaemon:\n" << daemon.err();
 }
 
-/// The operator's view of the daemon's BoundaryState, as granctl --json prints it.
+/// The operator's view of the daemon's BoundaryState, as granctl --json
+/// prints it, without its sim_time (the boundary and the last commands).
 std::string state_json(const std::string& unit, int domain) {
   const auto r = granctl_as("operator", unit, domain, 20, {"--json", "state"});
   EXPECT_EQ(r.result.exit_code, 0) << r.result.err;
-  return r.result.out;
+  std::string json = r.result.out;
+  const auto at = json.find("\"sim_time\": ");
+  if (at != std::string::npos) json.erase(at, json.find(", ", at) + 2 - at);
+  return json;
 }
 
 /// Every topic name a participant discovers (remote readers and writers).
@@ -149,12 +153,17 @@ TEST(DdsSecurity, ParticipantWithoutCertificatesSeesNoTopicAndItsCommandNeverArr
   while (!spy.topics().count("rt/granflow/decoy/fields") && Clock::now() - start < std::chrono::seconds(10))
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   ASSERT_TRUE(spy.topics().count("rt/granflow/decoy/fields"));
+  // The daemon announces itself every 0.25 s (docs/dds.md): 2 s more is 8 chances.
+  std::this_thread::sleep_for(std::chrono::seconds(2));
+  for (const auto& topic : spy.topics()) EXPECT_FALSE(contains(topic, "guarded")) << topic << " was discovered";
 
   // granctl without certificates finds no daemon (its command is never sent).
   const auto r = granctl_as("", "guarded", domain, 3, {"orifice", "close"});
   EXPECT_EQ(r.result.exit_code, 69) << r.result.out << r.result.err;
   EXPECT_TRUE(contains(r.result.err, "no daemon of unit 'guarded'")) << r.result.err;
-  for (const auto& topic : spy.topics()) EXPECT_FALSE(contains(topic, "guarded")) << topic << " was discovered";
+  // Now the spy sees that granctl's two endpoints (cmd and ack), still none of the daemon's.
+  for (const char* topic : {"fields", "status", "state/boundary", "particles"})
+    EXPECT_FALSE(spy.topics().count(std::string("rt/granflow/guarded/") + topic)) << topic << " was discovered";
   // The daemon did not see it: not applied, not even rejected.
   EXPECT_EQ(state_json("guarded", domain), before);
   daemon->signal(SIGTERM);
