@@ -19,6 +19,7 @@
 //       --set orifice.open=false --seconds 30 --idle      (one line)
 //   deploy/netns-launch build/tests/bench_dds_frames status --unit silo --seconds 10   (a daemon started elsewhere)
 #include <signal.h>
+#include <time.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -89,8 +90,16 @@ int publish(const std::string& scene_path, std::vector<std::string> sets, int co
   return 0;
 }
 
+/// CPU seconds (user + system) this process has used.
+double own_cpu_seconds() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return t.tv_sec + 1e-9 * t.tv_nsec;
+}
+
 struct Received {
   std::vector<double> latency_ms;
+  double cpu_seconds = 0;  ///< both processes, from the first frame to the last (the cost of frames 2..N)
   long frames = 0;
   double seconds = 0;
   size_t bytes = 0;
@@ -126,13 +135,17 @@ Received receive(const std::string& self, const std::string& scene, const std::v
       const double sent = info.source_timestamp.seconds() + info.source_timestamp.nanosec() * 1e-9;
       const double got = now.seconds + now.nanosec * 1e-9;
       r.latency_ms.push_back(1e3 * (got - sent));
-      if (r.frames++ == 0) first = Clock::now();
+      if (r.frames++ == 0) {
+        first = Clock::now();
+        r.cpu_seconds = -(child.cpu_seconds() + own_cpu_seconds());
+      }
       r.seconds = std::chrono::duration<double>(Clock::now() - first).count();
       r.bytes = 4 * (frame.phi().size() + frame.velocity().size() + frame.stress().size() + frame.surface().size());
       if (frame.step() + 1 == static_cast<uint64_t>(count)) goto done;
     }
   }
 done:
+  r.cpu_seconds += child.cpu_seconds() + own_cpu_seconds();
   const auto code = child.wait_for(20);
   if (!code || *code != 0) std::fprintf(stderr, "publisher failed (%d): %s\n", code ? *code : -1, child.err().c_str());
   return r;
@@ -161,10 +174,11 @@ int frames(const std::string& self, const std::string& scene, const std::vector<
                 percentile(paced.latency_ms, 0.99), percentile(paced.latency_ms, 1.0));
     const Received flat = receive(self, scene, sets, 500, 0.0, security);
     std::printf("%-9s frames flat out (each acknowledged before the next): %ld of 500 received, %.1f frames/s (%.0f MB/s); "
-                "latency p50 %.3f ms, p99 %.3f ms\n",
+                "latency p50 %.3f ms, p99 %.3f ms; CPU %.3f ms per frame (both processes)\n",
                 name, flat.frames, flat.seconds > 0 ? (flat.frames - 1) / flat.seconds : 0.0,
                 flat.seconds > 0 ? (flat.frames - 1) * flat.bytes / flat.seconds / 1e6 : 0.0,
-                percentile(flat.latency_ms, 0.5), percentile(flat.latency_ms, 0.99));
+                percentile(flat.latency_ms, 0.5), percentile(flat.latency_ms, 0.99),
+                flat.frames > 1 ? 1e3 * flat.cpu_seconds / (flat.frames - 1) : 0.0);
     std::fflush(stdout);
     ok = ok && paced.frames > 0 && flat.frames > 0;
   }
