@@ -33,6 +33,8 @@
 #include <thread>
 
 #include "dds/participant.hh"
+#include "dds/transport_config.hh"
+#include "model/errors.hh"
 #include "integration/granctl_processes.hh"
 #include "support/child_process.hh"
 #include "support/dds_domains.hh"
@@ -223,6 +225,33 @@ TEST(DdsSecurity, MakePkiRefusesToOverwriteKeys) {
                            "<discovery_protection_kind>ENCRYPT<", "<rtps_protection_kind>ENCRYPT<",
                            "<data_protection_kind>ENCRYPT<"})
     EXPECT_TRUE(contains(governance, rule)) << rule;
+}
+
+TEST(DdsSecurity, SecurityTablePathsAreRelativeToTheTomlFile) {
+  const auto config = dds::read_transport_config(pki_file("operator.toml"));
+  ASSERT_TRUE(config.security.enabled());
+  EXPECT_EQ(config.security.identity_ca, pki_file("ca/identity_ca.pem"));
+  EXPECT_EQ(config.security.identity_certificate, pki_file("operator/cert.pem"));
+  EXPECT_EQ(config.security.private_key, pki_file("operator/key.pem"));
+  EXPECT_EQ(config.security.permissions_ca, pki_file("ca/permissions_ca.pem"));
+  EXPECT_EQ(config.security.governance, pki_file("governance.p7s"));
+  EXPECT_EQ(config.security.permissions, pki_file("operator/permissions.p7s"));
+  EXPECT_FALSE(dds::read_transport_config(pki().write("plain.toml", "[dds]\n")).security.enabled());
+
+  const auto error = [](const std::string& toml) {
+    try {
+      dds::read_transport_config(pki().write("pki/table.toml", toml));
+    } catch (const ConfigError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  std::string toml = read_text(pki_file("operator.toml"));
+  EXPECT_TRUE(contains(error(toml.substr(0, toml.find("permissions = "))),
+                       "dds.security: missing key permissions (DDS-Security needs all of:"));
+  EXPECT_TRUE(contains(error(toml + "password = \"x\"\n"), "dds.security.password: unknown key (known: identity_ca,"));
+  EXPECT_TRUE(contains(error("[dds]\nsecurity = 3\n"), "dds.security: must be a table"));
+  EXPECT_TRUE(contains(error("[dds.security]\ngovernance = 1\n"), "dds.security.governance: must be a file name"));
 }
 
 // --- bad files ---------------------------------------------------------------
