@@ -97,7 +97,7 @@ target_compile_definitions(granflow_dds_security_tests PRIVATE
   GRANREPLAY_BIN="$<TARGET_FILE:granreplay>"
   GRANFLOW_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 target_link_libraries(granflow_dds_security_tests PRIVATE granflow_dds granflow_test_support OpenSSL::Crypto
-  GTest::gtest_main)
+  PkgConfig::CPP_HTTPLIB GTest::gtest_main)
 add_dependencies(granflow_dds_security_tests granflowd granctl granview granreplay)
 set_target_properties(granflow_dds_security_tests PROPERTIES
   CROSSCOMPILING_EMULATOR ${CMAKE_SOURCE_DIR}/deploy/netns-launch)

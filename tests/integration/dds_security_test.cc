@@ -7,7 +7,8 @@
 //   - a participant without certificates discovers no granflow topic of the
 //     secured daemon, and its command never reaches it;
 //   - the viewer reads FieldFrames, but its command is refused by its
-//     permissions at once (granctl exit 77), not after a timeout;
+//     permissions at once (granctl exit 77), not after a timeout; granview
+//     with the viewer's identity shows the unit and answers commands 403;
 //   - the operator commands and gets acks;
 //   - every bad file (missing, unreadable, expired, tampered, unsigned,
 //     mismatched) stops granflowd with exit 78 and a message naming the file
@@ -22,6 +23,7 @@
 #include <openssl/x509.h>
 
 #include <gtest/gtest.h>
+#include <httplib.h>
 
 #include <chrono>
 #include <cstdio>
@@ -193,6 +195,33 @@ TEST(DdsSecurity, ViewerReadsFramesButItsCommandIsRefusedAtOnce) {
   EXPECT_EQ(json.result.exit_code, 77);
   EXPECT_TRUE(contains(json.result.out, "\"result\": \"not_permitted\"")) << json.result.out;
   EXPECT_EQ(state_json("guarded", domain), before);
+  daemon->signal(SIGTERM);
+  EXPECT_EQ(daemon->wait_for(20), 0) << daemon->err();
+}
+
+TEST(DdsSecurity, GranviewWithTheViewerIdentityShowsTheUnitAndRefusesItsCommands) {
+  const int domain = dds_domain::security_granview;
+  const auto daemon = start_daemon("guarded", domain, role_config("granflowd"));
+  wait_until_serving("guarded", domain, *daemon);
+  const int port = 18931;
+  ChildProcess granview({GRANVIEW_BIN, "--dds-config", role_config("viewer"), "--domain", std::to_string(domain),
+                         "--units", "guarded", "--listen", "127.0.0.1:" + std::to_string(port)});
+  httplib::Client http("127.0.0.1", port);
+  http.set_connection_timeout(2);
+  httplib::Result state;
+  for (const auto start = Clock::now(); Clock::now() - start < std::chrono::seconds(30);
+       std::this_thread::sleep_for(std::chrono::milliseconds(100)))
+    if ((state = http.Get("/api/units/guarded/state")) && state->status == 200) break;
+  ASSERT_TRUE(state && state->status == 200) << granview.err();
+  EXPECT_TRUE(contains(state->body, "\"orifice_open\": true")) << state->body;
+  const auto refused = http.Post("/api/units/guarded/command", R"({"kind": "orifice_close"})", "application/json");
+  ASSERT_TRUE(refused);
+  EXPECT_EQ(refused->status, 403) << refused->body;
+  EXPECT_TRUE(contains(refused->body, "DDS-Security permissions do not allow commands")) << refused->body;
+  EXPECT_TRUE(contains(granview.err(), "do not allow publishing on rt/granflow/guarded/cmd/boundary")) << granview.err();
+  EXPECT_TRUE(contains(state_json("guarded", domain), "\"orifice_open\": true"));
+  granview.signal(SIGTERM);
+  EXPECT_EQ(granview.wait_for(20), 0) << granview.err();
   daemon->signal(SIGTERM);
   EXPECT_EQ(daemon->wait_for(20), 0) << daemon->err();
 }
