@@ -17,6 +17,7 @@
 #include <filesystem>
 #include <fstream>
 #include <memory>
+#include <optional>
 #include <sstream>
 
 #include "model/errors.hh"
@@ -175,14 +176,12 @@ std::string element(const std::string& xml, const std::string& tag, size_t from,
   return trim(xml.substr(begin + open.size(), end - begin - open.size()));
 }
 
-/// Now, UTC, as the permissions documents write times: 2026-12-17T07:43:29.
-std::string utc_now() {
-  const std::time_t now = std::time(nullptr);
+/// A permissions document's time, 2026-12-17T07:43:29 (UTC), as a time_t; nullopt if it is not one.
+std::optional<std::time_t> grant_time(const std::string& text) {
   std::tm utc{};
-  gmtime_r(&now, &utc);
-  char text[32];
-  std::strftime(text, sizeof text, "%Y-%m-%dT%H:%M:%S", &utc);
-  return text;
+  const char* end = strptime(text.c_str(), "%Y-%m-%dT%H:%M:%S", &utc);
+  if (!end) return std::nullopt;
+  return timegm(&utc);
 }
 
 /// The permissions document grants `subject` something, and that grant is valid now.
@@ -194,11 +193,13 @@ void check_grant(const File& file, const std::string& permissions, const std::st
     const std::string name = element(permissions, "subject_name", at, end);
     named.push_back(name);
     if (name_parts(name) != wanted) continue;
-    const std::string now = utc_now();
-    const std::string not_before = element(permissions, "not_before", at, end).substr(0, 19);
-    const std::string not_after = element(permissions, "not_after", at, end).substr(0, 19);
-    if (!not_before.empty() && now < not_before) file.fail(fmt::format("the grant for '{}' is not valid before {}", subject, not_before));
-    if (!not_after.empty() && now > not_after) file.fail(fmt::format("the grant for '{}' expired on {}", subject, not_after));
+    const std::time_t now = std::time(nullptr);
+    const std::string not_before = element(permissions, "not_before", at, end);
+    const std::string not_after = element(permissions, "not_after", at, end);
+    if (const auto t = grant_time(not_before); t && now < *t)
+      file.fail(fmt::format("the grant for '{}' is not valid before {}", subject, not_before));
+    if (const auto t = grant_time(not_after); t && now > *t)
+      file.fail(fmt::format("the grant for '{}' expired on {}", subject, not_after));
     return;
   }
   std::string list;

@@ -99,11 +99,26 @@ TimedResult granctl_as(const std::string& role, const std::string& unit, int dom
   return granctl(args);
 }
 
-/// Waits until the secured daemon serves (the operator reads its Status).
-void wait_until_serving(const std::string& unit, int domain, ChildProcess& daemon) {
-  const auto r = granctl_as("operator", unit, domain, 60, {"status"});
-  ASSERT_EQ(r.result.exit_code, 0) << r.result.err << "\ndaemon:\n" << daemon.err();
-}
+/// granflowd secured as the granflowd role, serving unit "guarded" (the
+/// operator has read its Status) until the test ends, when it must stop
+/// cleanly on SIGTERM.
+class SecuredDaemon {
+ public:
+  explicit SecuredDaemon(int domain) : daemon_(start_daemon("guarded", domain, role_config("granflowd"))) {
+    const auto r = granctl_as("operator", "guarded", domain, 60, {"status"});
+    serving_ = r.result.exit_code == 0;
+    EXPECT_TRUE(serving_) << r.result.err << "\ndaemon:\n" << daemon_->err();
+  }
+  ~SecuredDaemon() {
+    daemon_->signal(SIGTERM);
+    EXPECT_EQ(daemon_->wait_for(20), 0) << daemon_->err();
+  }
+  bool serving() const { return serving_; }
+
+ private:
+  std::unique_ptr<ChildProcess> daemon_;
+  bool serving_ = false;
+};
 
 /// The operator's view of the daemon's BoundaryState, as granctl --json
 /// prints it, without its sim_time (the boundary and the last commands).
@@ -141,8 +156,8 @@ class TopicSpy : public fdds::DomainParticipantListener {
 
 TEST(DdsSecurity, ParticipantWithoutCertificatesSeesNoTopicAndItsCommandNeverArrives) {
   const int domain = dds_domain::security_unauthenticated;
-  const auto daemon = start_daemon("guarded", domain, role_config("granflowd"));
-  wait_until_serving("guarded", domain, *daemon);
+  const SecuredDaemon daemon(domain);
+  ASSERT_TRUE(daemon.serving());
   const std::string before = state_json("guarded", domain);
   ASSERT_TRUE(contains(before, "\"orifice_open\": true")) << before;
 
@@ -170,14 +185,12 @@ TEST(DdsSecurity, ParticipantWithoutCertificatesSeesNoTopicAndItsCommandNeverArr
     EXPECT_FALSE(spy.topics().count(std::string("rt/granflow/guarded/") + topic)) << topic << " was discovered";
   // The daemon did not see it: not applied, not even rejected.
   EXPECT_EQ(state_json("guarded", domain), before);
-  daemon->signal(SIGTERM);
-  EXPECT_EQ(daemon->wait_for(20), 0) << daemon->err();
 }
 
 TEST(DdsSecurity, ViewerReadsFramesButItsCommandIsRefusedAtOnce) {
   const int domain = dds_domain::security_viewer;
-  const auto daemon = start_daemon("guarded", domain, role_config("granflowd"));
-  wait_until_serving("guarded", domain, *daemon);
+  const SecuredDaemon daemon(domain);
+  ASSERT_TRUE(daemon.serving());
   const std::string before = state_json("guarded", domain);
 
   const auto watched = granctl_as("viewer", "guarded", domain, 30, {"--json", "watch", "--frames", "2"});
@@ -195,14 +208,12 @@ TEST(DdsSecurity, ViewerReadsFramesButItsCommandIsRefusedAtOnce) {
   EXPECT_EQ(json.result.exit_code, 77);
   EXPECT_TRUE(contains(json.result.out, "\"result\": \"not_permitted\"")) << json.result.out;
   EXPECT_EQ(state_json("guarded", domain), before);
-  daemon->signal(SIGTERM);
-  EXPECT_EQ(daemon->wait_for(20), 0) << daemon->err();
 }
 
 TEST(DdsSecurity, GranviewWithTheViewerIdentityShowsTheUnitAndRefusesItsCommands) {
   const int domain = dds_domain::security_granview;
-  const auto daemon = start_daemon("guarded", domain, role_config("granflowd"));
-  wait_until_serving("guarded", domain, *daemon);
+  const SecuredDaemon daemon(domain);
+  ASSERT_TRUE(daemon.serving());
   const int port = 18931;
   ChildProcess granview({GRANVIEW_BIN, "--dds-config", role_config("viewer"), "--domain", std::to_string(domain),
                          "--units", "guarded", "--listen", "127.0.0.1:" + std::to_string(port)});
@@ -222,14 +233,12 @@ TEST(DdsSecurity, GranviewWithTheViewerIdentityShowsTheUnitAndRefusesItsCommands
   EXPECT_TRUE(contains(state_json("guarded", domain), "\"orifice_open\": true"));
   granview.signal(SIGTERM);
   EXPECT_EQ(granview.wait_for(20), 0) << granview.err();
-  daemon->signal(SIGTERM);
-  EXPECT_EQ(daemon->wait_for(20), 0) << daemon->err();
 }
 
 TEST(DdsSecurity, OperatorCommandsAndGetsAcks) {
   const int domain = dds_domain::security_operator;
-  const auto daemon = start_daemon("guarded", domain, role_config("granflowd"));
-  wait_until_serving("guarded", domain, *daemon);
+  const SecuredDaemon daemon(domain);
+  ASSERT_TRUE(daemon.serving());
   const auto closed = granctl_as("operator", "guarded", domain, 20, {"orifice", "close"});
   ASSERT_EQ(closed.result.exit_code, 0) << closed.result.out << closed.result.err;
   EXPECT_TRUE(contains(closed.result.out, "accepted")) << closed.result.out;
@@ -237,8 +246,6 @@ TEST(DdsSecurity, OperatorCommandsAndGetsAcks) {
   const auto bad = granctl_as("operator", "guarded", domain, 20, {"push", "--speed", "1e9"});
   EXPECT_EQ(bad.result.exit_code, 1) << "rejected with a reason, over the secured link: " << bad.result.out
                                      << bad.result.err;
-  daemon->signal(SIGTERM);
-  EXPECT_EQ(daemon->wait_for(20), 0) << daemon->err();
 }
 
 TEST(DdsSecurity, MakePkiRefusesToOverwriteKeys) {
