@@ -229,7 +229,8 @@ TEST(DdsSecurity, GranviewWithTheViewerIdentityShowsTheUnitAndRefusesItsCommands
   ASSERT_TRUE(refused);
   EXPECT_EQ(refused->status, 403) << refused->body;
   EXPECT_TRUE(contains(refused->body, "DDS-Security permissions do not allow commands")) << refused->body;
-  EXPECT_TRUE(contains(granview.err(), "do not allow publishing on rt/granflow/guarded/cmd/boundary")) << granview.err();
+  const std::string log = granview.out() + granview.err();
+  EXPECT_TRUE(contains(log, "do not allow publishing on rt/granflow/guarded/cmd/boundary")) << log;
   EXPECT_TRUE(contains(state_json("guarded", domain), "\"orifice_open\": true"));
   granview.signal(SIGTERM);
   EXPECT_EQ(granview.wait_for(20), 0) << granview.err();
