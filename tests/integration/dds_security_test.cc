@@ -219,12 +219,12 @@ TEST(DdsSecurity, GranviewWithTheViewerIdentityShowsTheUnitAndRefusesItsCommands
                          "--units", "guarded", "--listen", "127.0.0.1:" + std::to_string(port)});
   httplib::Client http("127.0.0.1", port);
   http.set_connection_timeout(2);
-  httplib::Result state;
-  for (const auto start = Clock::now(); Clock::now() - start < std::chrono::seconds(30);
+  std::string state;  // the unit's BoundaryState as granview serves it, once it has one
+  for (const auto start = Clock::now(); state.empty() && Clock::now() - start < std::chrono::seconds(30);
        std::this_thread::sleep_for(std::chrono::milliseconds(100)))
-    if ((state = http.Get("/api/units/guarded/state")) && state->status == 200) break;
-  ASSERT_TRUE(state && state->status == 200) << granview.err();
-  EXPECT_TRUE(contains(state->body, "\"orifice_open\": true")) << state->body;
+    if (const auto r = http.Get("/api/units/guarded/state"); r && r->status == 200) state = r->body;
+  ASSERT_FALSE(state.empty()) << granview.out() << granview.err();
+  EXPECT_TRUE(contains(state, "\"orifice_open\": true")) << state;
   const auto refused = http.Post("/api/units/guarded/command", R"({"kind": "orifice_close"})", "application/json");
   ASSERT_TRUE(refused);
   EXPECT_EQ(refused->status, 403) << refused->body;
