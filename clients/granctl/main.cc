@@ -127,7 +127,8 @@ int main(int argc, char** argv) {
                "(DEM units: d, tau, sqrt(g d))."};
   app.footer(
       "Exit codes: 0 accepted/printed, 1 rejected (reason printed), 69 no daemon matched or answered within "
-      "--timeout, 77 not permitted by the DDS-Security permissions, 64 usage, 78 bad --dds-config.\nExample: granctl --unit silo orifice open --width 6");
+      "--timeout, 77 not permitted by the DDS-Security permissions, 64 usage, 78 bad --dds-config.\n"
+      "Example: granctl --unit silo orifice open --width 6");
   GranctlOptions options;
   add_command_line(app, options);
   try {

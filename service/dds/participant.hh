@@ -62,7 +62,7 @@ class Participant {
   /// Throws PermissionDenied when secured and Fast DDS refuses it.
   eprosima::fastdds::dds::DataWriter* create_writer(
       const std::string& unit, TopicKind kind, eprosima::fastdds::dds::DataWriterListener* listener = nullptr);
-  /// A reader on `unit`'s topic `kind` with the topic's QoS.
+  /// A reader on `unit`'s topic `kind` with the topic's QoS (PermissionDenied as for writers).
   eprosima::fastdds::dds::DataReader* create_reader(
       const std::string& unit, TopicKind kind, eprosima::fastdds::dds::DataReaderListener* listener = nullptr);
   void delete_writer(eprosima::fastdds::dds::DataWriter* writer);
