@@ -26,7 +26,7 @@ set -euo pipefail
 
 usage() { echo "usage: make-pki.sh DIR [--days N] [--domains MIN-MAX]" >&2; exit 64; }
 [ "$#" -ge 1 ] || usage
-case "$1" in -h|--help) sed -n '2,25p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;; -*) usage ;; esac
+case "$1" in -h|--help) sed -n '2,24p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;; -*) usage ;; esac
 dir=$1; shift
 days=3650 domain_min=0 domain_max=232
 while [ "$#" -gt 0 ]; do
