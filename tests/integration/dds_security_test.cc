@@ -9,6 +9,8 @@
 //   - the viewer reads FieldFrames, but its command is refused by its
 //     permissions at once (granctl exit 77), not after a timeout; granview
 //     with the viewer's identity shows the unit and answers commands 403;
+//   - granreplay serves as the granflowd role: the viewer reads it, the
+//     operator (not the viewer) controls it;
 //   - the operator commands and gets acks;
 //   - every bad file (missing, unreadable, expired, tampered, unsigned,
 //     mismatched) stops granflowd with exit 78 and a message naming the file
@@ -85,10 +87,13 @@ std::string security_config(const std::string& name, const std::map<std::string,
   return pki().write("pki/" + name + ".toml", toml);
 }
 
-std::unique_ptr<ChildProcess> start_daemon(const std::string& unit, int domain, const std::string& dds_config) {
-  return std::make_unique<ChildProcess>(std::vector<std::string>{
-      GRANFLOWD_BIN, "--scene", GRANFLOW_SOURCE_DIR "/config/tests/silo_small.toml", "--unit", unit, "--domain",
-      std::to_string(domain), "--status-hz", "4", "--fields-hz", "10", "--dds-config", dds_config});
+std::unique_ptr<ChildProcess> start_daemon(const std::string& unit, int domain, const std::string& dds_config,
+                                           const std::vector<std::string>& extra = {}) {
+  std::vector<std::string> argv{GRANFLOWD_BIN, "--scene", GRANFLOW_SOURCE_DIR "/config/tests/silo_small.toml",
+                                "--unit", unit, "--domain", std::to_string(domain), "--status-hz", "4",
+                                "--fields-hz", "10", "--dds-config", dds_config};
+  argv.insert(argv.end(), extra.begin(), extra.end());
+  return std::make_unique<ChildProcess>(argv);
 }
 
 /// granctl as `role` (a PKI role's TOML; "" = no --dds-config, i.e. unsecured).
@@ -104,7 +109,8 @@ TimedResult granctl_as(const std::string& role, const std::string& unit, int dom
 /// cleanly on SIGTERM.
 class SecuredDaemon {
  public:
-  explicit SecuredDaemon(int domain) : daemon_(start_daemon("guarded", domain, role_config("granflowd"))) {
+  explicit SecuredDaemon(int domain, const std::vector<std::string>& extra = {})
+      : daemon_(start_daemon("guarded", domain, role_config("granflowd"), extra)) {
     const auto r = granctl_as("operator", "guarded", domain, 60, {"status"});
     serving_ = r.result.exit_code == 0;
     EXPECT_TRUE(serving_) << r.result.err << "\ndaemon:\n" << daemon_->err();
@@ -234,6 +240,31 @@ TEST(DdsSecurity, GranviewWithTheViewerIdentityShowsTheUnitAndRefusesItsCommands
   EXPECT_TRUE(contains(state_json("guarded", domain), "\"orifice_open\": true"));
   granview.signal(SIGTERM);
   EXPECT_EQ(granview.wait_for(20), 0) << granview.err();
+}
+
+TEST(DdsSecurity, GranreplayServesSecuredAsTheDaemonsRole) {
+  const int domain = dds_domain::security_granreplay;
+  const std::string recording = pki().file("guarded.h5");
+  {
+    const SecuredDaemon daemon(domain, {"--record", recording, "--record-hz", "20"});
+    ASSERT_TRUE(daemon.serving());
+    const auto watched = granctl_as("viewer", "guarded", domain, 30, {"watch", "--frames", "5"});
+    ASSERT_EQ(watched.result.exit_code, 0) << watched.result.err;
+  }
+  ChildProcess replay({GRANREPLAY_BIN, "play", recording, "--dds-config", role_config("granflowd"), "--domain",
+                       std::to_string(domain), "--hold", "--quiet"});
+  const auto status = granctl_as("viewer", "guarded", domain, 30, {"--json", "status"});
+  ASSERT_EQ(status.result.exit_code, 0) << status.result.err << replay.err();
+  EXPECT_TRUE(contains(status.result.out, "\"health\": \"replay\"")) << status.result.out;
+  // The operator may command granreplay (cmd/replay), the viewer may not.
+  const auto paused = granctl_as("operator", "guarded", domain, 30, {"replay", "pause"});
+  EXPECT_EQ(paused.result.exit_code, 0) << paused.result.out << paused.result.err;
+  const auto refused = granctl_as("viewer", "guarded", domain, 10, {"replay", "pause"});
+  EXPECT_EQ(refused.result.exit_code, 77) << refused.result.err;
+  EXPECT_TRUE(contains(refused.result.err, "do not allow publishing on rt/granflow/guarded/cmd/replay"))
+      << refused.result.err;
+  replay.signal(SIGTERM);
+  EXPECT_EQ(replay.wait_for(20), 0) << replay.err();
 }
 
 TEST(DdsSecurity, OperatorCommandsAndGetsAcks) {

@@ -32,6 +32,7 @@ inline constexpr int security_operator = 125;
 inline constexpr int security_bad_files = 126;
 inline constexpr int security_capture = 127;
 inline constexpr int security_granview = 128;
+inline constexpr int security_granreplay = 129;
 
 // granflowd restored from a checkpoint (tests/integration/daemon_checkpoint_test.cc).
 inline constexpr int daemon_checkpoint_restore = 170;
