@@ -118,6 +118,7 @@ sign "$dir/governance.xml" "$dir/governance.p7s"
 # Topic names as Fast DDS sees them (service/dds/topic_names.cc: granflow's DDS
 # names start with rt/); '*' matches any characters, '/' included.
 topics() { for t in "$@"; do printf '            <topic>rt/granflow/*/%s</topic>\n' "$t"; done; }
+# What the daemon (and granreplay) publishes, and the others read.
 readable=$(topics ack/boundary ack/replay state/boundary fields particles status)
 not_before=$(date -u +%Y-%m-%dT%H:%M:%S)
 not_after=$(date -u -d "+$days days" +%Y-%m-%dT%H:%M:%S)
@@ -154,8 +155,7 @@ $3
 EOF
   sign "$dir/$role/permissions.xml" "$dir/$role/permissions.p7s"
 }
-write_permissions granflowd "$(topics ack/boundary ack/replay state/boundary fields particles status)" \
-  "$(topics cmd/boundary cmd/replay)"
+write_permissions granflowd "$readable" "$(topics cmd/boundary cmd/replay)"
 write_permissions operator "$(topics cmd/boundary cmd/replay)" "$readable"
 write_permissions viewer "" "$readable"
 
