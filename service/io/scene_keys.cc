@@ -227,6 +227,9 @@ std::vector<SceneKey> make_keys() {
       key("discrete", "surface_nudge", "",
           "weight (0..1) of the level-set nudge toward the pile surface per discrete step",
           +[](Scene& s) { return &s.discrete.surface_nudge; }, at_least(0), at_most(1)),
+      key("discrete", "phi_smoothing", "d",
+          "standard deviation of the coarse graining of the deposited phi along x (0: none)",
+          +[](Scene& s) { return &s.discrete.phi_smoothing; }, at_least(0), at_most(20)),
       // [physics]
       key("physics", "gravity", "d/tau^2",
           "gravity along -z",

@@ -5,6 +5,7 @@
 
 #include "model/continuum/level_set.hh"
 #include "model/discrete/cell_strain.hh"
+#include "model/discrete/coarse_graining.hh"
 #include "model/discrete/free_fall.hh"
 #include "model/errors.hh"
 
@@ -331,6 +332,9 @@ void CoupledModel::restore(const ModelState& m) {
 void CoupledModel::deposit(double nudge) {
   deposit_volume_fraction(continuum_.grid(), particles_, solid_);
   if (nudge > 0) continuum_.nudge_surface(solid_, bulk_solid_fraction(solid_), nudge);
+  // The surface nudge sees the deposit itself; density and yield its coarse graining.
+  const Grid& g = continuum_.grid();
+  coarse_grain_along_x(g, coarse_graining_passes(discrete_.phi_smoothing, g.h), solid_);
   continuum_.set_packing_fraction(solid_);
 }
 

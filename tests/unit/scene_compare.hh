@@ -60,6 +60,7 @@ inline void expect_same_scene(const Scene& a, const Scene& b) {
   EXPECT_EQ(a.discrete.recycle, b.discrete.recycle);
   EXPECT_EQ(a.discrete.recycle_seed, b.discrete.recycle_seed);
   EXPECT_EQ(a.discrete.surface_nudge, b.discrete.surface_nudge);
+  EXPECT_EQ(a.discrete.phi_smoothing, b.discrete.phi_smoothing);
   EXPECT_EQ(a.packing.source, b.packing.source);
   EXPECT_EQ(a.packing.seed, b.packing.seed);
   EXPECT_EQ(a.packing.diameter_min, b.packing.diameter_min);

@@ -47,6 +47,11 @@ struct DiscreteParams {
   int recycle_seed = 1;  ///< PRNG seed of the recycling positions (>= 0)
   /// Weight (0..1) of the level-set nudge toward the pile surface per discrete step.
   double surface_nudge = 0.5;
+  /// Standard deviation of the coarse graining of the deposited phi along x, d
+  /// (coarse_graining.hh); 0 (default): the cloud-in-cell deposit as it is.
+  /// 1.75 (one pass at h = 2.5) lowers the stress error but narrows the upper
+  /// flowing zone (docs/benchmarks.md, "Coarse graining of phi").
+  double phi_smoothing = 0.0;
 };
 
 }  // namespace granflow
