@@ -295,7 +295,7 @@ void CoupledModel::restore(const ModelState& m) {
 }
 
 void CoupledModel::deposit(double nudge) {
-  deposit_volume_fraction(continuum_.grid(), particles_, solid_);
+  deposit_volume_fraction(continuum_.grid(), particles_, solid_, pool_.get());
   if (nudge > 0) continuum_.nudge_surface(solid_, bulk_solid_fraction(solid_), nudge);
   continuum_.set_packing_fraction(solid_);
 }

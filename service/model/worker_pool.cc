@@ -1,5 +1,7 @@
 #include "model/worker_pool.hh"
 
+#include <algorithm>
+
 #include "model/verify.hh"
 
 namespace granflow {
@@ -66,6 +68,15 @@ void WorkerPool::for_blocks(size_t blocks, const std::function<void(size_t)>& ta
   std::unique_lock<std::mutex> lock(mutex_);
   done_.wait(lock, [&] { return next_ >= blocks_ && running_ == 0; });
   task_ = nullptr;
+}
+
+void for_ranges(WorkerPool* pool, size_t n, size_t block, const std::function<void(size_t, size_t)>& task) {
+  VERIFY(block > 0, "ranges need a positive block size");
+  const size_t blocks = (n + block - 1) / block;
+  const std::function<void(size_t)> range = [&](size_t b) { task(b * block, std::min(n, (b + 1) * block)); };
+  if (pool) pool->for_blocks(blocks, range);
+  else
+    for (size_t b = 0; b < blocks; ++b) range(b);
 }
 
 }  // namespace granflow

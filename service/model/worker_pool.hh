@@ -50,4 +50,9 @@ class WorkerPool {
   bool stop_ = false;
 };
 
+/// task(first, end) for the ranges [b * block, min(n, (b + 1) * block)) of
+/// [0, n), on `pool` (null: in order on the calling thread). The ranges depend
+/// on n and block only, never on the thread count.
+void for_ranges(WorkerPool* pool, size_t n, size_t block, const std::function<void(size_t, size_t)>& task);
+
 }  // namespace granflow

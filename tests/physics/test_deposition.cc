@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "model/discrete/deposition.hh"
+#include "model/worker_pool.hh"
 
 namespace granflow {
 namespace {
@@ -55,6 +56,31 @@ TEST(Deposition, TotalVolumeIsConservedEverywhere) {
     EXPECT_LT(e_random, 1e-9);
     EXPECT_LT(e_faces, 1e-9);
     EXPECT_LT(e_edges, 1e-9);
+  }
+}
+
+TEST(Deposition, BandsOfRowsOnAPoolGiveTheSerialBits) {
+  // Issue 11: the deposition runs on the worker pool by bands of cell rows;
+  // every cell must get the serial sum's bits for any thread count. Particles
+  // everywhere, also below the base and above the top (folded onto the end rows).
+  const double width = 30.0, depth = 8.0, height = 40.0;
+  const Grid g = Grid::for_container(width, depth, height, 2.5, 3);
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(0, 1);
+  Particles p;
+  for (int n = 0; n < 20000; ++n)
+    p.add(width * u(rng), depth * u(rng), -1.0 + (height + 2.0) * u(rng) * u(rng), 0.9 + 0.2 * u(rng), n);
+  std::vector<double> serial;
+  deposit_volume_fraction(g, p, serial);
+  for (int threads : {2, 3, 7}) {
+    WorkerPool pool(threads);
+    std::vector<double> pooled;
+    deposit_volume_fraction(g, p, pooled, &pool);
+    ASSERT_EQ(pooled.size(), serial.size());
+    size_t differing = 0;
+    for (size_t c = 0; c < serial.size(); ++c) differing += pooled[c] != serial[c];
+    std::printf("%d threads: %zu of %zu cells differ from the serial deposition\n", threads, differing, serial.size());
+    EXPECT_EQ(differing, 0u);
   }
 }
 

@@ -41,6 +41,7 @@ void CellList::build(const Particles& p) {
   const size_t n_bins = size_t(nbx_) * nby_ * nbz_;
   bin_start_.assign(n_bins + 1, 0);
   slot_of_.resize(n);
+  slot_bin_.resize(n);
   sx_.resize(n), sy_.resize(n), sz_.resize(n), sr_.resize(n), order_.resize(n);
 
   // Counting sort by bin: count, prefix sum, scatter (stable in particle index).
@@ -59,6 +60,7 @@ void CellList::build(const Particles& p) {
   std::vector<uint32_t>& cursor = slot_of_;  // overwritten in place below: bin -> slot
   for (size_t i = 0; i < n; ++i) {
     const uint32_t slot = bin_start_[cursor[i]]++;
+    slot_bin_[slot] = cursor[i];
     cursor[i] = slot;
   }
   // bin_start_[b] now holds the end of bin b: shift back to starts.
@@ -74,15 +76,37 @@ void CellList::build(const Particles& p) {
   }
 }
 
-void CellList::flag_bins(const std::vector<std::uint8_t>& slot_flag, std::vector<std::uint8_t>& bin_flag) const {
-  const size_t nbins = bin_start_.size() - 1;
-  bin_flag.assign(nbins, 0);
-  for (size_t b = 0; b < nbins; ++b)
-    for (uint32_t s = bin_start_[b]; s < bin_start_[b + 1]; ++s)
-      if (slot_flag[s]) {
-        bin_flag[b] = 1;
-        break;
+void CellList::near_slots(uint32_t a, double margin, std::vector<uint32_t>& out) const {
+  const uint32_t home = slot_bin_[a];
+  const int ix = int(home % uint32_t(nbx_)), iy = int(home / uint32_t(nbx_) % uint32_t(nby_));
+  const int iz = int(home / (uint32_t(nbx_) * uint32_t(nby_)));
+  const double* __restrict x = sx_.data();
+  const double* __restrict y = sy_.data();
+  const double* __restrict z = sz_.data();
+  const double* __restrict r = sr_.data();
+  const double xa = x[a], ya = y[a], za = z[a], ra = r[a], depth = depth_, half_depth = 0.5 * depth_;
+  const int dy_max = nby_ >= 3 ? 1 : 0;
+  const int jx0 = std::max(ix - 1, 0), jx1 = std::min(ix + 1, nbx_ - 1);
+  for (int jz = std::max(iz - 1, 0); jz <= std::min(iz + 1, nbz_ - 1); ++jz)
+    for (int dy = -dy_max; dy <= dy_max; ++dy) {
+      const int jy = iy + dy < 0 ? iy + dy + nby_ : (iy + dy >= nby_ ? iy + dy - nby_ : iy + dy);
+      // Bins jx0..jx1 of row (jy, jz) hold consecutive slots.
+      const uint32_t b0 = bin_start_[bin_of(jx0, jy, jz)], b1 = bin_start_[bin_of(jx1, jy, jz) + 1];
+      size_t count = out.size();
+      out.resize(count + (b1 - b0));
+      uint32_t* __restrict dst = out.data();
+      for (uint32_t b = b0; b < b1; ++b) {
+        // The same arithmetic as for_each_near_sorted(), so the same pairs pass.
+        const double dx = x[b] - xa, dz = z[b] - za;
+        double dy_b = y[b] - ya;
+        dy_b += (dy_b < -half_depth ? depth : 0.0) - (dy_b > half_depth ? depth : 0.0);  // minimum image
+        const double cutoff = (ra + r[b]) + margin;
+        const double d2 = dx * dx + dy_b * dy_b + dz * dz;
+        dst[count] = b;
+        count += (d2 < cutoff * cutoff) & (b != a);  // branch-free append
       }
+      out.resize(count);
+    }
 }
 
 }  // namespace granflow

@@ -10,7 +10,8 @@
 //   |x_j - x_i| < r_i + r_j
 // exactly once, with the y separation taken as the minimum image;
 // for_each_near_sorted() every pair closer than r_i + r_j + margin (margin <=
-// the skin), for the pair list (pair_list.hh).
+// the skin); near_slots() the partners of one particle within that distance,
+// a row of the pair list (pair_list.hh).
 //
 // Bins in x and z are clamped at the ends (a particle slightly outside a wall
 // or far above the pile lands in the end bin), which keeps neighbours in
@@ -45,12 +46,14 @@ class CellList {
   /// overlap = r_i + r_j - distance > -margin, d. slot_* are positions in bin
   /// order (use index(slot) for the particle index); (dx, dy, dz) = x_j - x_i
   /// with dy the minimum image, d; distance = |(dx, dy, dz)|, d.
-  /// With bin_flag (one per bin, flag_bins()), pairs of two unflagged bins are skipped.
   template <class F>
-  void for_each_near_sorted(double margin, F&& f, const std::uint8_t* bin_flag = nullptr) const;
+  void for_each_near_sorted(double margin, F&& f) const;
 
-  /// Flags the bins holding at least one slot with slot_flag set (one per slot).
-  void flag_bins(const std::vector<std::uint8_t>& slot_flag, std::vector<std::uint8_t>& bin_flag) const;
+  /// Appends to `out` every slot b != a closer to slot a than contact + margin
+  /// (|x_b - x_a| < r_a + r_b + margin, y minimum image), in slot order of the
+  /// 3 x 3 x 3 bins around a's (the same pairs as for_each_near_sorted()). Reads
+  /// only: threads may call it for different slots at once.
+  void near_slots(uint32_t a, double margin, std::vector<uint32_t>& out) const;
 
   /// Calls f(i, j, dx, dy, dz, distance, overlap > 0) for every pair of touching
   /// spheres, once per pair, with particle indices (into the Particles given to build()).
@@ -88,11 +91,12 @@ class CellList {
   std::vector<uint32_t> bin_start_;    ///< slots of bin b: bin_start_[b] .. bin_start_[b + 1]
   std::vector<uint32_t> order_;        ///< particle index of each slot
   std::vector<uint32_t> slot_of_;      ///< slot of each particle (its bin during build())
+  std::vector<uint32_t> slot_bin_;     ///< bin of each slot
   std::vector<double> sx_, sy_, sz_, sr_;  ///< bin-ordered x, y (wrapped), z, radius, d
 };
 
 template <class F>
-void CellList::for_each_near_sorted(double margin, F&& f, const std::uint8_t* bin_flag) const {
+void CellList::for_each_near_sorted(double margin, F&& f) const {
   const double half_depth = 0.5 * depth_;
   // Half stencil: the bin itself (pairs a < b) and the 13 neighbours that come
   // after it in (z, y, x) order, so each pair of bins is visited once. With a
@@ -133,9 +137,7 @@ void CellList::for_each_near_sorted(double margin, F&& f, const std::uint8_t* bi
         const size_t home = bin_of(ix, iy, iz);
         const uint32_t a0 = bin_start_[home], a1 = bin_start_[home + 1];
         if (a0 == a1) continue;
-        const bool home_flagged = !bin_flag || bin_flag[home];
-        if (home_flagged)
-          for (uint32_t a = a0; a < a1; ++a) test_range(a, a + 1, a1);
+        for (uint32_t a = a0; a < a1; ++a) test_range(a, a + 1, a1);
         for (int s = 0; s < n_stencil; ++s) {
           const int jx = ix + stencil[s].dx, jz = iz + stencil[s].dz;
           if (jx < 0 || jx >= nbx_ || jz >= nbz_) continue;
@@ -143,7 +145,7 @@ void CellList::for_each_near_sorted(double margin, F&& f, const std::uint8_t* bi
           jy = jy < 0 ? jy + nby_ : (jy >= nby_ ? jy - nby_ : jy);
           const size_t other = bin_of(jx, jy, jz);
           const uint32_t b0 = bin_start_[other], b1 = bin_start_[other + 1];
-          if (b0 == b1 || (!home_flagged && !bin_flag[other])) continue;
+          if (b0 == b1) continue;
           for (uint32_t a = a0; a < a1; ++a) test_range(a, b0, b1);
         }
       }

@@ -27,12 +27,16 @@
 
 #include "model/grid.hh"
 #include "model/discrete/particles.hh"
+#include "model/worker_pool.hh"
 
 namespace granflow {
 
 /// Solid volume fraction per cell (deposited particle volume / cell volume),
-/// resized to grid.cells() and indexed by Grid::cell().
-void deposit_volume_fraction(const Grid& grid, const Particles& p, std::vector<double>& phi);
+/// resized to grid.cells() and indexed by Grid::cell(). On `pool` (null: the
+/// calling thread) by bands of cell rows; every cell adds its particles in
+/// index order, so the bits do not depend on the thread count.
+void deposit_volume_fraction(const Grid& grid, const Particles& p, std::vector<double>& phi,
+                             WorkerPool* pool = nullptr);
 
 /// Per-particle vector, structure of arrays (index = particle).
 struct ParticleVectors {

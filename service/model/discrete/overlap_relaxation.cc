@@ -65,39 +65,39 @@ void OverlapRelaxation::load(const Particles& p, std::span<const std::uint8_t> a
   const auto gather = [&] {
     const size_t n = p.size();
     x_.resize(n), y_.resize(n), z_.resize(n), r_.resize(n), slot_active_.resize(n);
-    for (size_t s = 0; s < n; ++s) {
-      const size_t i = pairs_.index(s);
-      x_[s] = p.x[i], z_[s] = p.z[i], r_[s] = 0.5 * p.diameter[i];
-      y_[s] = p.y[i] - depth * std::floor(p.y[i] / depth);
-      slot_active_[s] = active.empty() ? 1 : (active[i] != 0);
-    }
+    for_slot_blocks([&](size_t first, size_t end) {
+      for (size_t s = first; s < end; ++s) {
+        const size_t i = pairs_.index(s);
+        x_[s] = p.x[i], z_[s] = p.z[i], r_[s] = 0.5 * p.diameter[i];
+        y_[s] = p.y[i] - depth * std::floor(p.y[i] / depth);
+        slot_active_[s] = active.empty() ? 1 : (active[i] != 0);
+      }
+    });
   };
   if (!pairs_.matches(p, active)) {
-    pairs_.build(p, active);
+    pairs_.build(p, active, pool_);
     gather();
     return;
   }
   gather();
   if (pairs_.moved_beyond_half_skin(x_.data(), y_.data(), z_.data())) {
-    pairs_.build(p, active);
+    pairs_.build(p, active, pool_);
     gather();
   }
 }
 
-void OverlapRelaxation::store(Particles& p) const {
-  for (size_t s = 0, n = x_.size(); s < n; ++s) {
-    if (!slot_active_[s]) continue;
-    const size_t i = pairs_.index(s);
-    p.x[i] = x_[s], p.y[i] = y_[s], p.z[i] = z_[s];
-  }
+void OverlapRelaxation::store(Particles& p) {
+  for_slot_blocks([&](size_t first, size_t end) {
+    for (size_t s = first; s < end; ++s) {
+      if (!slot_active_[s]) continue;
+      const size_t i = pairs_.index(s);
+      p.x[i] = x_[s], p.y[i] = y_[s], p.z[i] = z_[s];
+    }
+  });
 }
 
 void OverlapRelaxation::for_slot_blocks(const std::function<void(size_t, size_t)>& task) {
-  const size_t n = x_.size(), blocks = (n + kBlockSlots - 1) / kBlockSlots;
-  const std::function<void(size_t)> block = [&](size_t b) { task(b * kBlockSlots, std::min(n, (b + 1) * kBlockSlots)); };
-  if (pool_) pool_->for_blocks(blocks, block);
-  else
-    for (size_t b = 0; b < blocks; ++b) block(b);
+  for_ranges(pool_, x_.size(), kBlockSlots, task);
 }
 
 OverlapMeasure OverlapRelaxation::pass(double a) {

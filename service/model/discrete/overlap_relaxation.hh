@@ -106,7 +106,7 @@ class OverlapRelaxation {
   /// rebuilding the pair list first when it is not valid for p.
   void load(const Particles& p, std::span<const std::uint8_t> active);
   /// Writes the active slots' positions back to p.
-  void store(Particles& p) const;
+  void store(Particles& p);
   /// One pass at the slot positions: measures overlaps and, when a > 0,
   /// gathers each active slot's Jacobi displacement into disp_*; block by
   /// block (kBlockSlots slots each), the measures added in block order.
