@@ -70,22 +70,29 @@ bool PairList::matches(const Particles& p, std::span<const std::uint8_t> listed)
   return true;
 }
 
-bool PairList::moved_beyond_half_skin(const double* x, const double* y, const double* z) const {
+bool PairList::moved_beyond_half_skin(const double* x, const double* y, const double* z, WorkerPool* pool) const {
   const double* rx = cells_.sorted_x().data();
   const double* ry = cells_.sorted_y().data();
   const double* rz = cells_.sorted_z().data();
   const double depth = cells_.depth(), half_depth = 0.5 * depth, limit = 0.25 * skin_ * skin_;
   const size_t n = size();
-  // Largest squared displacement, branch-free so the loop vectorises.
-  double worst = 0;
-  for (size_t s = 0; s < n; ++s) {
-    const double dx = x[s] - rx[s], dz = z[s] - rz[s];
-    double dy = y[s] - ry[s];
-    dy += (dy < -half_depth ? depth : 0.0) - (dy > half_depth ? depth : 0.0);  // minimum image
-    const double d2 = dx * dx + dy * dy + dz * dz;
-    worst = d2 > worst ? d2 : worst;
-  }
-  return worst > limit;
+  // Largest squared displacement per block (a max: exact in any order),
+  // branch-free so the loop vectorises.
+  block_worst_.assign((n + kBlockSlots - 1) / kBlockSlots, 0.0);
+  for_ranges(pool, n, kBlockSlots, [&](size_t first, size_t end) {
+    double worst = 0;
+    for (size_t s = first; s < end; ++s) {
+      const double dx = x[s] - rx[s], dz = z[s] - rz[s];
+      double dy = y[s] - ry[s];
+      dy += (dy < -half_depth ? depth : 0.0) - (dy > half_depth ? depth : 0.0);  // minimum image
+      const double d2 = dx * dx + dy * dy + dz * dz;
+      worst = d2 > worst ? d2 : worst;
+    }
+    block_worst_[first / kBlockSlots] = worst;
+  });
+  for (double worst : block_worst_)
+    if (worst > limit) return true;
+  return false;
 }
 
 }  // namespace granflow

@@ -56,7 +56,8 @@ class PairList {
   bool matches(const Particles& p, std::span<const std::uint8_t> listed = {}) const;
   /// Some slot's position (slot arrays x, y, z, y minimum image) is more than
   /// skin / 2 from its reference: the list may miss a touching pair.
-  bool moved_beyond_half_skin(const double* x, const double* y, const double* z) const;
+  /// On `pool` (null: the calling thread).
+  bool moved_beyond_half_skin(const double* x, const double* y, const double* z, WorkerPool* pool = nullptr) const;
 
   double skin() const { return skin_; }
   size_t size() const { return cells_.size(); }
@@ -76,6 +77,7 @@ class PairList {
   std::vector<std::uint32_t> start_;      ///< row starts, size() + 1
   std::vector<std::uint32_t> neighbour_;  ///< neighbour slots, rows sorted by particle index
   std::vector<std::vector<std::uint32_t>> block_rows_;  ///< scratch of build(): the rows of each block of slots
+  mutable std::vector<double> block_worst_;  ///< scratch of moved_beyond_half_skin(): per block of slots, d^2
   static constexpr size_t kBlockSlots = 512;
   std::vector<std::int64_t> ref_id_;      ///< id per slot at the build
   std::vector<std::uint8_t> listed_;      ///< per slot: its pairs are listed
