@@ -145,7 +145,7 @@ void CoupledModel::choose_relaxed() {
   relaxed_cells(g, unrelaxed_strain_, discrete_.relax_strain_overlap / diameter_max_, relax_cell_);
   for (size_t c = 0; c < g.cells(); ++c)
     if (relax_cell_[c]) unrelaxed_strain_[c] = 0;
-  last_active_ = particles_in_cells(g, particles_, relax_cell_, active_);
+  last_active_ = particles_in_cells(g, particles_, relax_cell_, active_, pool_.get());
 }
 
 void CoupledModel::advect() {

@@ -11,7 +11,7 @@ CellList::CellList(double width, double depth, double skin) : width_(width), dep
   VERIFY(width > 0 && depth > 0 && skin >= 0, "cell list needs a positive container and skin");
 }
 
-void CellList::build(const Particles& p) {
+void CellList::build(const Particles& p, WorkerPool* pool) {
   const size_t n = p.size();
   VERIFY(n < std::numeric_limits<uint32_t>::max(), "too many particles for 32-bit slots");
 
@@ -66,14 +66,17 @@ void CellList::build(const Particles& p) {
   // bin_start_[b] now holds the end of bin b: shift back to starts.
   for (size_t b = n_bins; b > 0; --b) bin_start_[b] = bin_start_[b - 1];
   bin_start_[0] = 0;
-  for (size_t i = 0; i < n; ++i) {
-    const uint32_t s = cursor[i];
-    order_[s] = uint32_t(i);
-    sx_[s] = p.x[i];
-    sy_[s] = p.y[i] - depth_ * std::floor(p.y[i] / depth_);
-    sz_[s] = p.z[i];
-    sr_[s] = 0.5 * p.diameter[i];
-  }
+  // The copies into bin order: every particle to its own slot, so any blocks may run at once.
+  for_ranges(pool, n, 4096, [&](size_t first, size_t end) {
+    for (size_t i = first; i < end; ++i) {
+      const uint32_t s = cursor[i];
+      order_[s] = uint32_t(i);
+      sx_[s] = p.x[i];
+      sy_[s] = p.y[i] - depth_ * std::floor(p.y[i] / depth_);
+      sz_[s] = p.z[i];
+      sr_[s] = 0.5 * p.diameter[i];
+    }
+  });
 }
 
 void CellList::near_slots(uint32_t a, double margin, std::vector<uint32_t>& out) const {

@@ -28,6 +28,7 @@
 #include <vector>
 
 #include "model/discrete/particles.hh"
+#include "model/worker_pool.hh"
 
 namespace granflow {
 
@@ -39,7 +40,8 @@ class CellList {
 
   /// Bins `p` (positions and diameters are copied; `p` may change afterwards).
   /// O(N). The z range is taken from the particles.
-  void build(const Particles& p);
+  /// The copies into bin order run on `pool` (null: the calling thread).
+  void build(const Particles& p, WorkerPool* pool = nullptr);
 
   /// Calls f(slot_i, slot_j, dx, dy, dz, distance, overlap) for every pair of
   /// spheres closer than contact + margin (0 <= margin <= skin), once per pair:

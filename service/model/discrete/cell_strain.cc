@@ -74,17 +74,24 @@ void relaxed_cells(const Grid& g, const std::vector<double>& strain, double tole
 }
 
 size_t particles_in_cells(const Grid& g, const Particles& p, const std::vector<std::uint8_t>& cell_flag,
-                          std::vector<std::uint8_t>& flag) {
+                          std::vector<std::uint8_t>& flag, WorkerPool* pool) {
   VERIFY(cell_flag.size() == g.cells(), "cell flags need one value per cell");
   flag.resize(p.size());
+  constexpr size_t kBlock = 4096;
+  std::vector<size_t> block_count((p.size() + kBlock - 1) / kBlock, 0);
+  for_ranges(pool, p.size(), kBlock, [&](size_t first, size_t end) {
+    size_t count = 0;
+    for (size_t n = first; n < end; ++n) {
+      const int i = std::clamp(int(std::floor(p.x[n] / g.h)), 0, g.nx - 1);
+      const int j = std::clamp(int(std::floor(p.y[n] / g.hy)), 0, g.ny - 1);
+      const int k = std::clamp(int(std::floor(p.z[n] / g.h)), 0, g.nz - 1);
+      flag[n] = cell_flag[g.cell(i, j, k)];
+      count += flag[n];
+    }
+    block_count[first / kBlock] = count;
+  });
   size_t count = 0;
-  for (size_t n = 0; n < p.size(); ++n) {
-    const int i = std::clamp(int(std::floor(p.x[n] / g.h)), 0, g.nx - 1);
-    const int j = std::clamp(int(std::floor(p.y[n] / g.hy)), 0, g.ny - 1);
-    const int k = std::clamp(int(std::floor(p.z[n] / g.h)), 0, g.nz - 1);
-    flag[n] = cell_flag[g.cell(i, j, k)];
-    count += flag[n];
-  }
+  for (size_t c : block_count) count += c;
   return count;
 }
 

@@ -26,6 +26,7 @@
 
 #include "model/grid.hh"
 #include "model/discrete/particles.hh"
+#include "model/worker_pool.hh"
 
 namespace granflow {
 
@@ -41,8 +42,8 @@ void relaxed_cells(const Grid& grid, const std::vector<double>& strain, double t
                    std::vector<std::uint8_t>& relax);
 
 /// flag[p] = cell_flag of the cell holding particle p's centre (clamped into
-/// the grid); returns the number flagged.
+/// the grid); returns the number flagged. On `pool` (null: the calling thread).
 size_t particles_in_cells(const Grid& grid, const Particles& p, const std::vector<std::uint8_t>& cell_flag,
-                          std::vector<std::uint8_t>& flag);
+                          std::vector<std::uint8_t>& flag, WorkerPool* pool = nullptr);
 
 }  // namespace granflow

@@ -12,7 +12,7 @@ PairList::PairList(double width, double depth, double skin) : skin_(skin), cells
 
 void PairList::build(const Particles& p, std::span<const std::uint8_t> listed, WorkerPool* pool) {
   VERIFY(listed.empty() || listed.size() == p.size(), "listed mask needs one flag per particle");
-  cells_.build(p);
+  cells_.build(p, pool);
   const size_t n = cells_.size();
   all_listed_ = listed.empty();
   listed_.resize(n);
