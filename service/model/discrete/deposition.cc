@@ -57,11 +57,11 @@ void deposit_volume_fraction(const Grid& grid, const Particles& p, std::vector<d
   const double inv_cell = 1 / grid.cell_volume();
   // Deposits the particles' weights on the cell rows k_lo <= k < k_hi, every
   // particle in index order: each cell sums its contributions in the same
-  // order however the rows are split.
-  const auto deposit_rows = [&](int k_lo, int k_hi) {
+  // order however the rows are split. Banded = false: all rows, no checks.
+  const auto deposit_rows = [&]<bool banded>(int k_lo, int k_hi) {
     for (size_t n = 0; n < p.size(); ++n) {
       const AxisWeights az = clamped_cic(p.z[n], inv_h, grid.nz);
-      if (az.i1 < k_lo || az.i0 >= k_hi) continue;
+      if (banded && (az.i1 < k_lo || az.i0 >= k_hi)) continue;
       const double d = p.diameter[n];
       const double v = kPi * d * d * d / 6.0 * inv_cell;  // V_p / V_cell
       const AxisWeights ax = clamped_cic(p.x[n], inv_h, grid.nx);
@@ -69,7 +69,7 @@ void deposit_volume_fraction(const Grid& grid, const Particles& p, std::vector<d
       const double wx[2] = {1 - ax.w1, ax.w1}, wy[2] = {1 - ay.w1, ay.w1}, wz[2] = {1 - az.w1, az.w1};
       const int ix[2] = {ax.i0, ax.i1}, iy[2] = {ay.i0, ay.i1}, iz[2] = {az.i0, az.i1};
       for (int c = 0; c < 2; ++c) {
-        if (iz[c] < k_lo || iz[c] >= k_hi) continue;
+        if (banded && (iz[c] < k_lo || iz[c] >= k_hi)) continue;
         for (int b = 0; b < 2; ++b) {
           const double wzy = v * wz[c] * wy[b];
           double* row = &phi[grid.cell(0, iy[b], iz[c])];
@@ -81,7 +81,7 @@ void deposit_volume_fraction(const Grid& grid, const Particles& p, std::vector<d
   };
   const int parts = pool ? pool->threads() : 1;
   if (parts == 1) {
-    deposit_rows(0, grid.nz);
+    deposit_rows.template operator()<false>(0, grid.nz);
     return;
   }
   // One band of rows per thread, holding about equal numbers of particles.
@@ -95,7 +95,7 @@ void deposit_volume_fraction(const Grid& grid, const Particles& p, std::vector<d
     seen += per_row[size_t(k)];
     while (band < parts && seen * size_t(parts) >= size_t(band) * p.size()) band_start[size_t(band++)] = k + 1;
   }
-  pool->for_blocks(size_t(parts), [&](size_t t) { deposit_rows(band_start[t], band_start[t + 1]); });
+  pool->for_blocks(size_t(parts), [&](size_t t) { deposit_rows.template operator()<true>(band_start[t], band_start[t + 1]); });
 }
 
 void interpolate_nodes(const Grid& grid, const std::vector<double>& node_values, const Particles& p,
