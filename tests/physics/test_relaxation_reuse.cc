@@ -1,5 +1,5 @@
 // Issue 11: the relaxation's shortcuts change the cost, not the result.
-// - A pair list built on the worker pool relaxes with the serial bits.
+// - A relaxation on the worker pool has the serial bits.
 // - The pair list with a skin (pair_list.hh), kept across sweeps and calls
 //   until some particle has moved half the skin, relaxes exactly as a
 //   brute-force O(N^2) Jacobi sweep (to 1e-12 d), both while it is reused and
@@ -84,8 +84,8 @@ TEST(PairListSkin, RelaxesAsTheBruteForceSweepWhileReusedAndAfterARebuild) {
   relaxation.measure(got);
   EXPECT_EQ(relaxation.pair_list().builds(), builds_third);
 
-  std::printf("pair list (skin %.1f d, %zu row entries) vs brute force: %.2e, %.2e, %.2e d; builds %ld, %ld, %ld\n", skin,
-              relaxation.pair_list().entries(), first, second, third, builds_first, builds_second, builds_third);
+  std::printf("pair list (skin %.1f d, %zu pairs) vs brute force: %.2e, %.2e, %.2e d; builds %ld, %ld, %ld\n", skin,
+              relaxation.pair_list().pairs(), first, second, third, builds_first, builds_second, builds_third);
   EXPECT_LT(first, 1e-12);
   EXPECT_LT(second, 1e-12);
   EXPECT_LT(third, 1e-12);
@@ -113,8 +113,9 @@ TEST(PairListSkin, MaskedRelaxationReusesTheListAsTheBruteForceSweep) {
 }
 
 TEST(PairListSkin, AListBuiltOnAPoolRelaxesWithTheSerialBits) {
-  // The rows are found block by block on the worker pool: the list, and the
-  // relaxation on it, must have the same bits for any thread count. 5000
+  // The cell list's copies, the half-skin check and the sweeps run on the
+  // worker pool: the list, and the relaxation on it, must have the same bits
+  // for any thread count. 5000
   // particles (10 blocks of slots), half of them active, two calls.
   const double W = 40.0, depth = 6.0;
   const Particles start = random_set(5000, W, depth, 30.0, 21);
@@ -134,9 +135,9 @@ TEST(PairListSkin, AListBuiltOnAPoolRelaxesWithTheSerialBits) {
     size_t differing = 0;
     for (size_t n = 0; n < start.size(); ++n)
       differing += pooled.x[n] != serial.x[n] || pooled.y[n] != serial.y[n] || pooled.z[n] != serial.z[n];
-    std::printf("%d threads: %zu row entries (serial %zu), %zu particles differ from the serial relaxation\n", threads,
-                pooled_relaxation.pair_list().entries(), serial_relaxation.pair_list().entries(), differing);
-    EXPECT_EQ(pooled_relaxation.pair_list().entries(), serial_relaxation.pair_list().entries());
+    std::printf("%d threads: %zu pairs (serial %zu), %zu particles differ from the serial relaxation\n", threads,
+                pooled_relaxation.pair_list().pairs(), serial_relaxation.pair_list().pairs(), differing);
+    EXPECT_EQ(pooled_relaxation.pair_list().pairs(), serial_relaxation.pair_list().pairs());
     EXPECT_EQ(differing, 0u);
   }
 }

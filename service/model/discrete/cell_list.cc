@@ -23,14 +23,13 @@ void CellList::build(const Particles& p, WorkerPool* pool) {
     z_lo = std::min(z_lo, p.z[i]);
     z_hi = std::max(z_hi, p.z[i]);
   }
-  // Bins at least the reach wide: a pair within it is at most one bin apart per axis.
   const double edge = std::max(d_max + skin_, 1e-12);
   VERIFY(std::isfinite(z_lo) && std::isfinite(z_hi), "particle position is not finite");
 
   nbx_ = std::max(1, int(width_ / edge));
   bx_ = width_ / nbx_;
   nby_ = std::max(1, int(depth_ / edge));
-  if (nby_ < 2 * kReach + 1) nby_ = 1;  // fewer y bins would visit one neighbour bin twice
+  if (nby_ < 3) nby_ = 1;  // two y bins would make the +1 and -1 neighbours the same bin
   by_ = depth_ / nby_;
   VERIFY(depth_ >= 2 * d_max, "periodic depth must be at least two diameters for a unique minimum image");
   bz_ = edge;
@@ -42,7 +41,6 @@ void CellList::build(const Particles& p, WorkerPool* pool) {
   const size_t n_bins = size_t(nbx_) * nby_ * nbz_;
   bin_start_.assign(n_bins + 1, 0);
   slot_of_.resize(n);
-  slot_bin_.resize(n);
   sx_.resize(n), sy_.resize(n), sz_.resize(n), sr_.resize(n), order_.resize(n);
 
   // Counting sort by bin: count, prefix sum, scatter (stable in particle index).
@@ -61,7 +59,6 @@ void CellList::build(const Particles& p, WorkerPool* pool) {
   std::vector<uint32_t>& cursor = slot_of_;  // overwritten in place below: bin -> slot
   for (size_t i = 0; i < n; ++i) {
     const uint32_t slot = bin_start_[cursor[i]]++;
-    slot_bin_[slot] = cursor[i];
     cursor[i] = slot;
   }
   // bin_start_[b] now holds the end of bin b: shift back to starts.
@@ -80,46 +77,15 @@ void CellList::build(const Particles& p, WorkerPool* pool) {
   });
 }
 
-void CellList::near_slots(uint32_t a, double margin, std::vector<uint32_t>& out) const {
-  const uint32_t home = slot_bin_[a];
-  const int ix = int(home % uint32_t(nbx_)), iy = int(home / uint32_t(nbx_) % uint32_t(nby_));
-  const int iz = int(home / (uint32_t(nbx_) * uint32_t(nby_)));
-  const double* __restrict x = sx_.data();
-  const double* __restrict y = sy_.data();
-  const double* __restrict z = sz_.data();
-  const double* __restrict r = sr_.data();
-  const double xa = x[a], ya = y[a], za = z[a], ra = r[a], depth = depth_, half_depth = 0.5 * depth_;
-  const int dy_max = nby_ > 1 ? kReach : 0;
-  const int jx0 = std::max(ix - kReach, 0), jx1 = std::min(ix + kReach, nbx_ - 1);
-  // The candidate ranges first (the bins jx0..jx1 of a row (jy, jz) hold
-  // consecutive slots), so `out` grows once.
-  constexpr int kRows = (2 * kReach + 1) * (2 * kReach + 1);
-  uint32_t range_begin[kRows], range_end[kRows];
-  int ranges = 0;
-  size_t candidates = 0;
-  for (int jz = std::max(iz - kReach, 0); jz <= std::min(iz + kReach, nbz_ - 1); ++jz)
-    for (int dy = -dy_max; dy <= dy_max; ++dy) {
-      const int jy = iy + dy < 0 ? iy + dy + nby_ : (iy + dy >= nby_ ? iy + dy - nby_ : iy + dy);
-      range_begin[ranges] = bin_start_[bin_of(jx0, jy, jz)];
-      range_end[ranges] = bin_start_[bin_of(jx1, jy, jz) + 1];
-      candidates += range_end[ranges] - range_begin[ranges];
-      ++ranges;
-    }
-  size_t count = out.size();
-  out.resize(count + candidates);
-  uint32_t* __restrict dst = out.data();
-  for (int q = 0; q < ranges; ++q)
-    for (uint32_t b = range_begin[q]; b < range_end[q]; ++b) {
-      // Symmetric in a and b, so b finds a exactly when a finds b.
-      const double dx = x[b] - xa, dz = z[b] - za;
-      double dy_b = y[b] - ya;
-      dy_b += (dy_b < -half_depth ? depth : 0.0) - (dy_b > half_depth ? depth : 0.0);  // minimum image
-      const double cutoff = (ra + r[b]) + margin;
-      const double d2 = dx * dx + dy_b * dy_b + dz * dz;
-      dst[count] = b;
-      count += (d2 < cutoff * cutoff) & (b != a);  // branch-free append
-    }
-  out.resize(count);
+void CellList::flag_bins(const std::vector<std::uint8_t>& slot_flag, std::vector<std::uint8_t>& bin_flag) const {
+  const size_t nbins = bin_start_.size() - 1;
+  bin_flag.assign(nbins, 0);
+  for (size_t b = 0; b < nbins; ++b)
+    for (uint32_t s = bin_start_[b]; s < bin_start_[b + 1]; ++s)
+      if (slot_flag[s]) {
+        bin_flag[b] = 1;
+        break;
+      }
 }
 
 }  // namespace granflow

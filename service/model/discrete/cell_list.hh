@@ -3,23 +3,21 @@
 // The container (x across 0..width between walls, y periodic in 0..depth,
 // z up from the base, unbounded) is cut into bins of edge >= the largest
 // diameter plus a skin (0 by default), so two spheres closer than contact +
-// skin are always in neighbouring bins. build() sorts particle indices by bin
-// with a counting sort (O(N), no per-particle allocation after the first
-// build) and copies positions and radii into bin order, so the pair loops
-// read memory contiguously. near_slots() gives the partners of one particle
-// within r_i + r_j + margin (margin <= the skin), a row of the pair list
-// (pair_list.hh); for_each_overlap() visits every unordered pair with
+// skin are always in neighbouring bins. build() sorts particle indices by bin with a
+// counting sort (O(N), no per-particle allocation after the first build) and
+// copies positions and radii into bin order, so the pair loop reads memory
+// contiguously. for_each_overlap() visits every unordered pair with
 //   |x_j - x_i| < r_i + r_j
-// exactly once, with the y separation taken as the minimum image. (Bins half
-// as wide, a 5 x 5 x 5 stencil, halve the candidates but measured slower:
-// 25 short ranges instead of 9, and 8 times the bins to sort into.)
+// exactly once, with the y separation taken as the minimum image;
+// for_each_near_sorted() every pair closer than r_i + r_j + margin (margin <=
+// the skin), for the pair list (pair_list.hh).
 //
 // Bins in x and z are clamped at the ends (a particle slightly outside a wall
 // or far above the pile lands in the end bin), which keeps neighbours in
 // neighbouring bins. In y the bins wrap; with fewer than three bins across the
 // depth a single y bin is used so a neighbour bin is never visited twice.
-// The minimum image is unique only when depth >= 2 * (largest diameter);
-// build() checks it.
+// The minimum image is unique only when depth >= 2 * (bin edge); build()
+// checks it.
 #pragma once
 
 #include <array>
@@ -44,31 +42,25 @@ class CellList {
   /// The copies into bin order run on `pool` (null: the calling thread).
   void build(const Particles& p, WorkerPool* pool = nullptr);
 
-  /// Appends to `out` every slot b != a closer to slot a than contact + margin
-  /// (|x_b - x_a| < r_a + r_b + margin, y minimum image), in slot order of the
-  /// 3 x 3 x 3 bins around a's. Reads only: threads may call it for different
-  /// slots at once.
-  void near_slots(uint32_t a, double margin, std::vector<uint32_t>& out) const;
+  /// Calls f(slot_i, slot_j, dx, dy, dz, distance, overlap) for every pair of
+  /// spheres closer than contact + margin (0 <= margin <= skin), once per pair:
+  /// overlap = r_i + r_j - distance > -margin, d. slot_* are positions in bin
+  /// order (use index(slot) for the particle index); (dx, dy, dz) = x_j - x_i
+  /// with dy the minimum image, d; distance = |(dx, dy, dz)|, d.
+  /// With bin_flag (one per bin, flag_bins()), pairs of two unflagged bins are skipped.
+  template <class F>
+  void for_each_near_sorted(double margin, F&& f, const std::uint8_t* bin_flag = nullptr) const;
+
+  /// Flags the bins holding at least one slot with slot_flag set (one per slot).
+  void flag_bins(const std::vector<std::uint8_t>& slot_flag, std::vector<std::uint8_t>& bin_flag) const;
 
   /// Calls f(i, j, dx, dy, dz, distance, overlap > 0) for every pair of touching
-  /// spheres, once per pair, with particle indices (into the Particles given to
-  /// build()); (dx, dy, dz) = x_j - x_i with dy the minimum image, d.
+  /// spheres, once per pair, with particle indices (into the Particles given to build()).
   template <class F>
   void for_each_overlap(F&& f) const {
-    std::vector<uint32_t> near;
-    const double depth = depth_, half_depth = 0.5 * depth_;
-    for (uint32_t a = 0; a < uint32_t(size()); ++a) {
-      near.clear();
-      near_slots(a, 0.0, near);
-      for (uint32_t b : near) {
-        if (b < a) continue;  // the pair once, from its lower slot
-        const double dx = sx_[b] - sx_[a], dz = sz_[b] - sz_[a];
-        double dy = sy_[b] - sy_[a];
-        dy += (dy < -half_depth ? depth : 0.0) - (dy > half_depth ? depth : 0.0);  // minimum image
-        const double dist = std::sqrt(dx * dx + dy * dy + dz * dz);
-        f(size_t(order_[a]), size_t(order_[b]), dx, dy, dz, dist, sr_[a] + sr_[b] - dist);
-      }
-    }
+    for_each_near_sorted(0.0, [&](uint32_t a, uint32_t b, double dx, double dy, double dz, double dist, double ov) {
+      f(size_t(order_[a]), size_t(order_[b]), dx, dy, dz, dist, ov);
+    });
   }
 
   size_t size() const { return order_.size(); }
@@ -90,8 +82,6 @@ class CellList {
 
  private:
   size_t bin_of(int ix, int iy, int iz) const { return (size_t(iz) * nby_ + iy) * nbx_ + ix; }
-  /// Neighbours are up to this many bins away per axis.
-  static constexpr int kReach = 1;
 
   double width_, depth_, skin_;
   int nbx_ = 0, nby_ = 0, nbz_ = 0;    ///< bins in x, y, z
@@ -100,8 +90,65 @@ class CellList {
   std::vector<uint32_t> bin_start_;    ///< slots of bin b: bin_start_[b] .. bin_start_[b + 1]
   std::vector<uint32_t> order_;        ///< particle index of each slot
   std::vector<uint32_t> slot_of_;      ///< slot of each particle (its bin during build())
-  std::vector<uint32_t> slot_bin_;     ///< bin of each slot
   std::vector<double> sx_, sy_, sz_, sr_;  ///< bin-ordered x, y (wrapped), z, radius, d
 };
+
+template <class F>
+void CellList::for_each_near_sorted(double margin, F&& f, const std::uint8_t* bin_flag) const {
+  const double half_depth = 0.5 * depth_;
+  // Half stencil: the bin itself (pairs a < b) and the 13 neighbours that come
+  // after it in (z, y, x) order, so each pair of bins is visited once. With a
+  // single y bin the y offsets collapse to 0 (4 forward neighbours).
+  struct Offset { int dx, dy, dz; };
+  Offset stencil[13];
+  int n_stencil = 0;
+  const int dy_max = nby_ >= 3 ? 1 : 0;
+  for (int dz = 0; dz <= 1; ++dz)
+    for (int dy = -dy_max; dy <= dy_max; ++dy)
+      for (int dx = -1; dx <= 1; ++dx)
+        if (dz > 0 || dy > 0 || (dy == 0 && dx > 0)) stencil[n_stencil++] = {dx, dy, dz};
+
+  const double* __restrict x = sx_.data();
+  const double* __restrict y = sy_.data();
+  const double* __restrict z = sz_.data();
+  const double* __restrict r = sr_.data();
+  const double depth = depth_;
+  // Tests particle a (its values held in registers) against slots b0..b1.
+  auto test_range = [&f, x, y, z, r, depth, half_depth, margin](uint32_t a, uint32_t b0, uint32_t b1) {
+    const double xa = x[a], ya = y[a], za = z[a], ra = r[a];
+    for (uint32_t b = b0; b < b1; ++b) {
+      const double dx = x[b] - xa, dz = z[b] - za;
+      double dy = y[b] - ya;
+      dy += (dy < -half_depth ? depth : 0.0) - (dy > half_depth ? depth : 0.0);  // minimum image
+      const double reach = ra + r[b], cutoff = reach + margin;
+      const double d2 = dx * dx + dy * dy + dz * dz;
+      if (d2 < cutoff * cutoff) {
+        const double dist = std::sqrt(d2);
+        f(a, b, dx, dy, dz, dist, reach - dist);
+      }
+    }
+  };
+
+  for (int iz = 0; iz < nbz_; ++iz)
+    for (int iy = 0; iy < nby_; ++iy)
+      for (int ix = 0; ix < nbx_; ++ix) {
+        const size_t home = bin_of(ix, iy, iz);
+        const uint32_t a0 = bin_start_[home], a1 = bin_start_[home + 1];
+        if (a0 == a1) continue;
+        const bool home_flagged = !bin_flag || bin_flag[home];
+        if (home_flagged)
+          for (uint32_t a = a0; a < a1; ++a) test_range(a, a + 1, a1);
+        for (int s = 0; s < n_stencil; ++s) {
+          const int jx = ix + stencil[s].dx, jz = iz + stencil[s].dz;
+          if (jx < 0 || jx >= nbx_ || jz >= nbz_) continue;
+          int jy = iy + stencil[s].dy;
+          jy = jy < 0 ? jy + nby_ : (jy >= nby_ ? jy - nby_ : jy);
+          const size_t other = bin_of(jx, jy, jz);
+          const uint32_t b0 = bin_start_[other], b1 = bin_start_[other + 1];
+          if (b0 == b1 || (!home_flagged && !bin_flag[other])) continue;
+          for (uint32_t a = a0; a < a1; ++a) test_range(a, b0, b1);
+        }
+      }
+}
 
 }  // namespace granflow

@@ -17,43 +17,34 @@ void PairList::build(const Particles& p, std::span<const std::uint8_t> listed, W
   all_listed_ = listed.empty();
   listed_.resize(n);
   for (size_t s = 0; s < n; ++s) listed_[s] = all_listed_ ? 1 : (listed[cells_.index(s)] != 0);
-  // The rows of the listed slots, block by block (each block its own buffer, so
-  // any thread count gives the same rows): the near slots of the cell list,
-  // sorted by particle index (key = index << 32 | slot; an insertion sort, rows
-  // are ~10 long).
-  const size_t blocks = (n + kBlockSlots - 1) / kBlockSlots;
-  block_rows_.resize(blocks);
-  start_.resize(n + 1);
-  for_ranges(pool, n, kBlockSlots, [&](size_t first, size_t end) {
-    std::vector<std::uint32_t>& rows = block_rows_[first / kBlockSlots];
-    rows.clear();
-    std::vector<std::uint32_t> row;
-    std::vector<std::uint64_t> key;
-    for (size_t s = first; s < end; ++s) {
-      if (!listed_[s]) {
-        start_[s + 1] = 0;
-        continue;
-      }
-      row.clear();
-      cells_.near_slots(std::uint32_t(s), skin_, row);
-      key.resize(row.size());
-      for (size_t k = 0; k < row.size(); ++k) {
-        const std::uint64_t item = std::uint64_t(cells_.index(row[k])) << 32 | row[k];
-        size_t m = k;
-        for (; m > 0 && key[m - 1] > item; --m) key[m] = key[m - 1];
-        key[m] = item;
-      }
-      for (std::uint64_t item : key) rows.push_back(std::uint32_t(item));
-      start_[s + 1] = std::uint32_t(key.size());  // the row's length until the prefix sum
-    }
-  });
-  start_[0] = 0;
+  if (!all_listed_) cells_.flag_bins(listed_, bin_flag_);
+  half_i_.clear(), half_j_.clear();
+  const std::uint8_t* keep = listed_.data();
+  cells_.for_each_near_sorted(
+      skin_,
+      [&](uint32_t a, uint32_t b, double, double, double, double, double) {
+        if (keep[a] | keep[b]) half_i_.push_back(a), half_j_.push_back(b);
+      },
+      all_listed_ ? nullptr : bin_flag_.data());
+  // Full CSR rows, each sorted by particle index without comparisons: count,
+  // prefix sum, then fill by taking the particles in index order and appending
+  // each to the rows of its partners (the half list gives both directions).
+  start_.assign(n + 1, 0);
+  for (size_t k = 0; k < half_i_.size(); ++k) ++start_[half_i_[k] + 1], ++start_[half_j_[k] + 1];
   for (size_t s = 0; s < n; ++s) start_[s + 1] += start_[s];
+  // The unsorted rows first (into neighbour_), then transposed in index order.
+  cursor_.assign(start_.begin(), start_.end() - 1);
+  unsorted_.resize(start_[n]);
+  for (size_t k = 0; k < half_i_.size(); ++k) {
+    unsorted_[cursor_[half_i_[k]]++] = half_j_[k];
+    unsorted_[cursor_[half_j_[k]]++] = half_i_[k];
+  }
   neighbour_.resize(start_[n]);
-  for_ranges(pool, n, kBlockSlots, [&](size_t first, size_t) {
-    const std::vector<std::uint32_t>& rows = block_rows_[first / kBlockSlots];
-    std::copy(rows.begin(), rows.end(), neighbour_.begin() + start_[first]);
-  });
+  cursor_.assign(start_.begin(), start_.end() - 1);
+  for (size_t i = 0; i < n; ++i) {
+    const std::uint32_t s = std::uint32_t(cells_.slot(i));
+    for (std::uint32_t k = start_[s]; k < start_[s + 1]; ++k) neighbour_[cursor_[unsorted_[k]]++] = s;
+  }
   ref_id_.resize(n);
   for (size_t s = 0; s < n; ++s) ref_id_[s] = p.id[cells_.index(s)];
   ++builds_;

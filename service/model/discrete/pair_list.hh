@@ -9,19 +9,16 @@
 // were closer than r_i + r_j + skin at the build, so every touching pair is in
 // the list: it serves every sweep of a relaxation and the discrete steps after
 // it until some particle has moved half the skin (the LAMMPS / HOOMD rule,
-// moved_beyond_half_skin()). Only the listed particles get their rows
-// (build()'s mask: the particles being relaxed, the only ones whose pushes are
-// summed); a list built for other particles (count or ids differ: removed,
-// recycled) or for fewer listed ones is rebuilt (matches()).
+// moved_beyond_half_skin()). Only pairs with at least one listed particle are
+// kept (build()'s mask: the particles being relaxed); a list built for other
+// particles (count or ids differ: removed, recycled) or for fewer listed ones
+// is rebuilt (matches()).
 //
 // Storage: slots in cell order (the cell list's bin order, so a slot's
 // neighbours are close in memory); the neighbours of slot s are
-// neighbour(start(s)) .. neighbour(start(s + 1) - 1), slots again. A row is
-// full (it holds every near particle, listed or not; a pair of two listed
-// particles appears under both), so a Jacobi sweep gathers: each particle sums
-// its own push, nothing is scattered. Each row is found on its own from the
-// cell list (no half list to transpose), so the build runs on the worker pool
-// by blocks of slots. Within a row the
+// neighbour(start(s)) .. neighbour(start(s + 1) - 1), slots again. The list is
+// full (a pair appears under both particles), so a Jacobi sweep gathers: each
+// particle sums its own push, nothing is scattered. Within a row the
 // neighbours are sorted by particle index, so the order of every such sum, and
 // with it its bits, does not depend on when the list was built (a restart from
 // a checkpoint rebuilds the list at another time and must continue with the
@@ -46,9 +43,8 @@ class PairList {
 
   /// Lists the pairs of p within contact distance + skin of which at least one
   /// particle is listed (listed: empty = all, else one flag per particle); p's
-  /// positions become the reference. Only the rows of listed particles are
-  /// filled (the others are empty). On `pool` (null: the calling thread); the
-  /// list is the same for any thread count.
+  /// positions become the reference. The cell list's copies run on `pool`
+  /// (null: the calling thread); the pair search and the transposition are serial.
   void build(const Particles& p, std::span<const std::uint8_t> listed = {}, WorkerPool* pool = nullptr);
 
   /// The list was built for these particles (same count, same id in every
@@ -67,8 +63,8 @@ class PairList {
   const std::uint32_t* starts() const { return start_.data(); }
   /// Neighbour slots, row after row.
   const std::uint32_t* neighbours() const { return neighbour_.data(); }
-  /// Entries of all rows (a pair of two listed particles counts twice), and builds since construction.
-  size_t entries() const { return neighbour_.size(); }
+  /// Pairs listed (each once), and builds since construction.
+  size_t pairs() const { return neighbour_.size() / 2; }
   long builds() const { return builds_; }
 
  private:
@@ -76,11 +72,14 @@ class PairList {
   CellList cells_;
   std::vector<std::uint32_t> start_;      ///< row starts, size() + 1
   std::vector<std::uint32_t> neighbour_;  ///< neighbour slots, rows sorted by particle index
-  std::vector<std::vector<std::uint32_t>> block_rows_;  ///< scratch of build(): the rows of each block of slots
-  mutable std::vector<double> block_worst_;  ///< scratch of moved_beyond_half_skin(): per block of slots, d^2
-  static constexpr size_t kBlockSlots = 512;
+  std::vector<std::uint32_t> half_i_, half_j_;  ///< scratch of build(): the pairs once
+  std::vector<std::uint32_t> cursor_;           ///< scratch of build(): next free entry per row
+  std::vector<std::uint32_t> unsorted_;         ///< scratch of build(): the rows before sorting
   std::vector<std::int64_t> ref_id_;      ///< id per slot at the build
   std::vector<std::uint8_t> listed_;      ///< per slot: its pairs are listed
+  std::vector<std::uint8_t> bin_flag_;    ///< scratch of build(): bins holding a listed slot
+  mutable std::vector<double> block_worst_;  ///< scratch of moved_beyond_half_skin(): per block of slots, d^2
+  static constexpr size_t kBlockSlots = 512;
   bool all_listed_ = false;               ///< the last build listed every particle
   long builds_ = 0;
 };
