@@ -151,7 +151,7 @@ void CoupledModel::choose_relaxed() {
   relaxed_cells(g, unrelaxed_strain_, discrete_.relax_strain_overlap / diameter_max_, relax_cell_);
   for (size_t c = 0; c < g.cells(); ++c)
     if (relax_cell_[c]) unrelaxed_strain_[c] = 0;
-  last_active_ = particles_in_cells(g, particles_, relax_cell_, active_);
+  last_active_ = particles_in_cells(g, particles_, relax_cell_, active_, pool_.get());
 }
 
 void CoupledModel::advect() {
@@ -330,7 +330,7 @@ void CoupledModel::restore(const ModelState& m) {
 }
 
 void CoupledModel::deposit(double nudge) {
-  deposit_volume_fraction(continuum_.grid(), particles_, solid_);
+  deposit_volume_fraction(continuum_.grid(), particles_, solid_, pool_.get());
   if (nudge > 0) continuum_.nudge_surface(solid_, bulk_solid_fraction(solid_), nudge);
   // The surface nudge sees the deposit itself; density and yield its coarse graining.
   const Grid& g = continuum_.grid();

@@ -32,6 +32,7 @@
 
 #include "model/discrete/cell_list.hh"
 #include "model/discrete/particles.hh"
+#include "model/worker_pool.hh"
 
 namespace granflow {
 
@@ -42,15 +43,17 @@ class PairList {
 
   /// Lists the pairs of p within contact distance + skin of which at least one
   /// particle is listed (listed: empty = all, else one flag per particle); p's
-  /// positions become the reference.
-  void build(const Particles& p, std::span<const std::uint8_t> listed = {});
+  /// positions become the reference. The cell list's copies run on `pool`
+  /// (null: the calling thread); the pair search and the transposition are serial.
+  void build(const Particles& p, std::span<const std::uint8_t> listed = {}, WorkerPool* pool = nullptr);
 
   /// The list was built for these particles (same count, same id in every
   /// slot) and every particle flagged in `listed` (empty: all) was listed.
   bool matches(const Particles& p, std::span<const std::uint8_t> listed = {}) const;
   /// Some slot's position (slot arrays x, y, z, y minimum image) is more than
   /// skin / 2 from its reference: the list may miss a touching pair.
-  bool moved_beyond_half_skin(const double* x, const double* y, const double* z) const;
+  /// On `pool` (null: the calling thread).
+  bool moved_beyond_half_skin(const double* x, const double* y, const double* z, WorkerPool* pool = nullptr) const;
 
   double skin() const { return skin_; }
   size_t size() const { return cells_.size(); }
@@ -75,6 +78,8 @@ class PairList {
   std::vector<std::int64_t> ref_id_;      ///< id per slot at the build
   std::vector<std::uint8_t> listed_;      ///< per slot: its pairs are listed
   std::vector<std::uint8_t> bin_flag_;    ///< scratch of build(): bins holding a listed slot
+  mutable std::vector<double> block_worst_;  ///< scratch of moved_beyond_half_skin(): per block of slots, d^2
+  static constexpr size_t kBlockSlots = 512;
   bool all_listed_ = false;               ///< the last build listed every particle
   long builds_ = 0;
 };
