@@ -29,6 +29,7 @@ Python 3 standard library only. Example (from the repository root):
     scripts/calibrate.py --budget 40 --workdir /tmp/calib
     scripts/calibrate.py --evaluate          # the cost at the current defaults
     scripts/calibrate.py --start yield.mu_0=0.4 --only yield.mu_0,walls.mu
+    scripts/calibrate.py --set material.rheology=nonlocal --only nonlocal.a,nonlocal.b,yield.mu_0
 """
 import argparse
 import json
@@ -54,7 +55,13 @@ PARAMETERS = {
     # Beverloo's k sets the free-fall arch (docs/model.md); bounded to the range
     # reported for spheres, and checked at other widths against LAMMPS.
     "orifice.beverloo_k": (1.0, 2.0, 0.2, False),
+    # The nonlocal rheology (material.rheology = "nonlocal", docs/model.md):
+    # fitted only when named with --only (they do nothing with the local one).
+    "nonlocal.a": (0.05, 3.0, math.log(2.0), True),
+    "nonlocal.b": (0.05, 5.0, math.log(2.0), True),
+    "nonlocal.xi_max": (1.0, 40.0, math.log(2.0), True),
 }
+NONLOCAL_ONLY = {"nonlocal.a", "nonlocal.b", "nonlocal.xi_max"}
 TIED = {"walls.mu": ["walls.base_mu"]}
 TARGETS = {"velocity": 0.20, "discharge": 0.10, "phi": 0.02, "stress": 0.20}
 
@@ -239,7 +246,7 @@ def main():
     missing = [k for k in PARAMETERS if k not in start]
     if missing:
         sys.exit(f"no start value for {', '.join(missing)} (docs/scene.md not found?)")
-    keys = [k for k in (a.only.split(",") if a.only else PARAMETERS) if k]
+    keys = [k for k in (a.only.split(",") if a.only else [k for k in PARAMETERS if k not in NONLOCAL_ONLY]) if k]
     for k in keys:
         if k not in PARAMETERS:
             sys.exit(f"--only: {k} is not a fitted key")

@@ -90,6 +90,7 @@ void write_file(const std::string& path, const Checkpoint& c) {
   write_doubles(cont, "phi", f.phi);
   write_doubles(cont, "level_set", f.level_set);
   write_doubles(cont, "fill", f.fill);
+  write_doubles(cont, "fluidity", f.fluidity);
   write_doubles(cont, "plate_solid_fraction", m.continuum.plate_solid_fraction);
   write_double(cont, "time", f.time);
   write_int64(cont, "step", f.step);
@@ -258,6 +259,7 @@ Checkpoint read_file(const std::string& path) {
   f.phi = r.doubles(cont, cw, "phi", cells);
   f.level_set = r.doubles(cont, cw, "level_set", cells);
   f.fill = r.doubles(cont, cw, "fill", cells);
+  f.fluidity = r.doubles(cont, cw, "fluidity", cells);
   c.state.continuum.plate_solid_fraction = r.doubles(cont, cw, "plate_solid_fraction", cells);
   f.time = r.real(cont, "time", cw);
   f.step = r.int64(cont, "step", cw);

@@ -23,7 +23,7 @@
 namespace granflow {
 
 inline constexpr const char* kCheckpointFormat = "granflow-checkpoint";
-inline constexpr int kCheckpointFormatVersion = 3;  // 2: strain instead of yielded (issue 11); 3: the clamp tallies, no /continuum/yielded (issue 14)
+inline constexpr int kCheckpointFormatVersion = 4;  // 2: strain instead of yielded (issue 11); 3: the clamp tallies, no /continuum/yielded (issue 14); 4: /continuum/fluidity (issue 12)
 
 /// What a checkpoint file holds.
 struct Checkpoint {

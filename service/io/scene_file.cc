@@ -229,6 +229,9 @@ class SceneReader {
     if (s.material.fill_height > c.height)
       fail_value(key("material", "fill_height"), s.material.fill_height,
                  fmt::format("must be <= container.height = {}", c.height));
+    const SceneKey& rheology = key("material", "rheology");
+    if (s.material.rheology != "local" && s.material.rheology != "nonlocal")
+      fail(rheology, node(rheology), "must be \"local\" or \"nonlocal\"");
     if (s.yield.mu_min > s.yield.mu_max)
       fail_value(key("yield", "mu_min"), s.yield.mu_min, fmt::format("must be <= yield.mu_max = {}", s.yield.mu_max));
 

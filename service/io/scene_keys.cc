@@ -74,6 +74,10 @@ std::vector<SceneKey> make_keys() {
       key("material", "shear_modulus", "m g/d^2",
           "shear modulus G",
           +[](Scene& s) { return &s.material.shear_modulus; }, above(0)),
+      key("material", "rheology", "",
+          "plastic flow: \"local\" (Drucker-Prager return onto mu_y(phi)) or \"nonlocal\" (granular fluidity, "
+          "mu_s = mu_y(phi), [nonlocal])",
+          +[](Scene& s) { return &s.material.rheology; }),
       // [yield]
       key("yield", "mu_0", "",
           "yield friction coefficient at phi_0",
@@ -102,6 +106,22 @@ std::vector<SceneKey> make_keys() {
       key("yield", "inertial_i0", "",
           "I_0 of mu(I)",
           +[](Scene& s) { return &s.yield.inertial_i0; }, above(0)),
+      // [nonlocal]
+      key("nonlocal", "a", "",
+          "A: cooperativity length xi = A d / sqrt(|mu - mu_s|)",
+          +[](Scene& s) { return &s.nonlocal.a; }, above(0)),
+      key("nonlocal", "b", "",
+          "b: local fluidity g_loc = sqrt(p / (rho_s d^2)) (mu - mu_s) / (b mu)",
+          +[](Scene& s) { return &s.nonlocal.b; }, above(0)),
+      key("nonlocal", "xi_max", "d",
+          "cap of the cooperativity length xi (it diverges at mu = mu_s)",
+          +[](Scene& s) { return &s.nonlocal.xi_max; }, above(0)),
+      key("nonlocal", "tolerance", "",
+          "relative residual at which the fluidity solve stops",
+          +[](Scene& s) { return &s.nonlocal.tolerance; }, above(0), at_most(0.1)),
+      key("nonlocal", "max_iterations", "",
+          "conjugate-gradient iterations of the fluidity solve per step at most",
+          +[](Scene& s) { return &s.nonlocal.max_iterations; }, at_least(1)),
       // [orifice]
       key("orifice", "center", "d",
           "x of the slot centre; the slot must lie inside the base [0, container.width]",

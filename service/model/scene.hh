@@ -38,6 +38,9 @@ struct MaterialParams {
   std::vector<std::pair<double, double>> phi_profile;
   double bulk_modulus = 2000.0;   ///< K, m g / d^2
   double shear_modulus = 2000.0;  ///< G, m g / d^2
+  /// Plastic flow: "local" (Drucker-Prager radial return onto mu_y(phi), [yield])
+  /// or "nonlocal" (granular fluidity with mu_s = mu_y(phi), [nonlocal]).
+  std::string rheology = "local";
 };
 
 /// Drucker-Prager yield mu_y(phi) = clamp(mu_0 + beta (phi - phi_0), mu_min, mu_max),
@@ -54,6 +57,18 @@ struct YieldParams {
   bool rate_dependent = false;  ///< enable mu(I): mu = mu_y + (mu_2 - mu_y) / (I_0 / I + 1)
   double mu_2 = 0.9;            ///< mu(I) limit at large inertial number
   double inertial_i0 = 0.3;     ///< I_0 of mu(I)
+};
+
+/// Nonlocal granular fluidity (Kamrin & Koval 2012, Henann & Kamrin 2013;
+/// model/continuum/fluidity.hh), used with material.rheology = "nonlocal".
+/// The static friction mu_s is the yield law's mu_y(phi) ([yield]), so it keeps
+/// the packing dependence the particles feed back.
+struct NonlocalParams {
+  double a = 0.48;             ///< A: xi = A d / sqrt(|mu - mu_s|)
+  double b = 0.9377;           ///< b: g_loc = sqrt(p / (rho_s d^2)) (mu - mu_s) / (b mu)
+  double xi_max = 10.0;        ///< cap of the cooperativity length xi, d
+  double tolerance = 1e-6;     ///< relative residual of the fluidity solve
+  int max_iterations = 200;    ///< conjugate-gradient iterations per step at most
 };
 
 /// Slot orifice in the base, across the whole depth.
@@ -124,6 +139,7 @@ struct Scene {
   GridParams grid;
   MaterialParams material;
   YieldParams yield;
+  NonlocalParams nonlocal;
   OrificeParams orifice;
   PushParams push;
   WallParams walls;

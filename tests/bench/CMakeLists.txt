@@ -20,3 +20,8 @@ target_compile_definitions(bench_dds_frames PRIVATE
 target_link_libraries(bench_dds_frames PRIVATE granflow_daemon granflow_test_support CLI11::CLI11)
 add_dependencies(bench_dds_frames granflowd)
 set_target_properties(bench_dds_frames PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+# The flowing zone's width (FWHM of -v_z) and discharge of a drained silo for
+# any scene overrides (the figures of test_drainage_w40 off the defaults).
+add_executable(drainage_widths drainage_widths.cc)
+target_link_libraries(drainage_widths PRIVATE granflow_io granflow_model CLI11::CLI11)
+set_target_properties(drainage_widths PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)

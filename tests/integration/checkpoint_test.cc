@@ -102,6 +102,7 @@ void expect_same_state(const ModelState& a, const ModelState& b) {
   EXPECT_TRUE(same(x.phi, y.phi));
   EXPECT_TRUE(same(x.level_set, y.level_set));
   EXPECT_TRUE(same(x.fill, y.fill));
+  EXPECT_TRUE(same(x.fluidity, y.fluidity));
   EXPECT_TRUE(same(a.continuum.plate_solid_fraction, b.continuum.plate_solid_fraction));
   EXPECT_TRUE(same_value(x.time, y.time)) << x.time << " vs " << y.time;
   EXPECT_EQ(x.step, y.step);

@@ -90,12 +90,14 @@ INSTANTIATE_TEST_SUITE_P(
         BadScene{"h_zero", "[grid]\nh = 0\n", ":2:", "grid.h"},
         BadScene{"h_negative", "# comment\n[grid]\nh = -2.5\n", ":3:", "grid.h"},
         BadScene{"orifice_outside", "[orifice]\ncenter = 149\nwidth = 8\n", ":2:", "orifice.center"},
+        BadScene{"rheology", "[material]\nrheology = \"nonlocl\"\n", ":2:", "material.rheology"},
         BadScene{"syntax", "[grid\nh = 1\n", ":1:", "syntax"}),
     [](const auto& info) { return std::string(info.param.label); });
 
 TEST(Cli, BadSetExits78) {
   for (const char* set : {"grid.h=-1", "nosuch.key=1", "grid.h=abc", "orifice.width=200",
-                          "discrete.max_strain_overlap=-0.1", "discrete.relax_strain_overlap=2"}) {
+                          "discrete.max_strain_overlap=-0.1", "discrete.relax_strain_overlap=2",
+                          "material.rheology=viscous", "nonlocal.xi_max=0"}) {
     const auto r = granflow({"run", kColumn, "--duration", "0.1", "--set", set});
     EXPECT_EQ(r.exit_code, 78) << set << "\n" << r.err;
     const std::string key = std::string(set).substr(0, std::string(set).find('='));

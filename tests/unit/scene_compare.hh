@@ -20,6 +20,7 @@ inline void expect_same_scene(const Scene& a, const Scene& b) {
   EXPECT_EQ(a.material.phi_profile, b.material.phi_profile);
   EXPECT_EQ(a.material.bulk_modulus, b.material.bulk_modulus);
   EXPECT_EQ(a.material.shear_modulus, b.material.shear_modulus);
+  EXPECT_EQ(a.material.rheology, b.material.rheology);
   EXPECT_EQ(a.yield.mu_0, b.yield.mu_0);
   EXPECT_EQ(a.yield.beta, b.yield.beta);
   EXPECT_EQ(a.yield.phi_0, b.yield.phi_0);
@@ -29,6 +30,11 @@ inline void expect_same_scene(const Scene& a, const Scene& b) {
   EXPECT_EQ(a.yield.rate_dependent, b.yield.rate_dependent);
   EXPECT_EQ(a.yield.mu_2, b.yield.mu_2);
   EXPECT_EQ(a.yield.inertial_i0, b.yield.inertial_i0);
+  EXPECT_EQ(a.nonlocal.a, b.nonlocal.a);
+  EXPECT_EQ(a.nonlocal.b, b.nonlocal.b);
+  EXPECT_EQ(a.nonlocal.xi_max, b.nonlocal.xi_max);
+  EXPECT_EQ(a.nonlocal.tolerance, b.nonlocal.tolerance);
+  EXPECT_EQ(a.nonlocal.max_iterations, b.nonlocal.max_iterations);
   EXPECT_EQ(a.orifice.center, b.orifice.center);
   EXPECT_EQ(a.orifice.width, b.orifice.width);
   EXPECT_EQ(a.orifice.open, b.orifice.open);

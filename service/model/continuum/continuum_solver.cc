@@ -62,6 +62,9 @@ ContinuumSolver::ContinuumSolver(const Scene& scene)
       solid_fraction_(grid_.cells(), 0.0) {
   if (moduli_.bulk <= 0 || moduli_.shear <= 0)
     throw ConfigError("material.bulk_modulus and material.shear_modulus must be > 0");
+  if (scene.material.rheology != "local" && scene.material.rheology != "nonlocal")
+    throw ConfigError("material.rheology = \"" + scene.material.rheology + "\": must be \"local\" or \"nonlocal\"");
+  nonlocal_ = scene.material.rheology == "nonlocal";
   // The CFL step is at most cfl h / c_p: above the damped scheme's limit an
   // elastic region (a pile at rest) grows its fastest mode, which plastic
   // yield can cap and hide (docs/stability.md: the measured limits).
@@ -77,6 +80,7 @@ ContinuumSolver::ContinuumSolver(const Scene& scene)
   phase_velocity_ = timings_.phase("velocity");
   phase_constraints_ = timings_.phase("constraints");
   phase_stress_ = timings_.phase("stress");
+  phase_fluidity_ = timings_.phase("fluidity");
   phase_transport_ = timings_.phase("transport");
   phase_checks_ = timings_.phase("checks");
 
@@ -341,30 +345,80 @@ void ContinuumSolver::apply_constraints() {
 }
 
 void ContinuumSolver::update_stress(bool frozen) {
+  trial_stress(frozen);
+  update_fluidity();
+  plastic_update();
+}
+
+void ContinuumSolver::trial_stress(bool frozen) {
   const Grid& g = grid_;
   const double dt = state_.dt;
   auto active = [this](size_t c) { return carries_stress(c); };
-  const double damping_time = scene_.numerics.elastic_damping * g.h / wave_speed_;
   if (!frozen) {
     cell_velocity_ = cell_velocities(g, state_.velocity);
     advect_upwind(g, cell_velocity_, dt, 6, state_.stress, active);
+  }
+  rotated_.resize(g.cells());
+  trial_.resize(g.cells());
+  trial_rate_.resize(g.cells());
+  trial_material_.assign(g.cells(), 0);
+  if (nonlocal_) {
+    g_loc_.assign(g.cells(), 0.0);
+    inv_xi2_.assign(g.cells(), 0.0);
   }
   for (int k = 0; k < g.nz; ++k)
     for (int j = 0; j < g.ny; ++j)
       for (int i = 0; i < g.nx; ++i) {
         const size_t c = g.cell(i, j, k);
-        if (!carries_stress(c)) {
-          std::fill_n(&state_.stress[6 * c], 6, 0.0);
-          std::fill_n(&state_.viscous_stress[6 * c], 6, 0.0);
-          continue;
-        }
+        if (!carries_stress(c)) continue;
         const Eigen::Matrix3d L = velocity_gradient(g, state_.velocity, i, j, k);
         const Eigen::Matrix3d rotated = rotate_objectively(stress_matrix(state_.stress, c), L, dt);
-        Eigen::Matrix3d sigma = rotated + elastic_increment(L, dt, moduli_);
-        yield_.return_to_yield(sigma, state_.phi[c], shear_rate(L));
-        store_stress(state_.stress, c, sigma);
-        store_stress(state_.viscous_stress, c, (damping_time / dt) * (sigma - rotated));
+        const Eigen::Matrix3d trial = rotated + elastic_increment(L, dt, moduli_);
+        rotated_[c] = rotated;
+        trial_[c] = trial;
+        trial_rate_[c] = shear_rate(L);
+        const double p = pressure(trial);
+        trial_material_[c] = p > 0.0;
+        if (nonlocal_ && p > 0.0) {
+          // mu_s is the yield law's mu_y(phi): the packing the particles feed back sets it.
+          const LocalFluidity local = local_fluidity(scene_.nonlocal, shear_stress(trial) / p,
+                                                     yield_.mu_y(state_.phi[c]), p, moduli_.shear, dt);
+          g_loc_[c] = local.g_loc;
+          inv_xi2_[c] = local.inv_xi2;
+        }
       }
+}
+
+void ContinuumSolver::update_fluidity() {
+  if (!nonlocal_) return;
+  fluidity_report_ = solve_fluidity(grid_, trial_material_, g_loc_, inv_xi2_, scene_.nonlocal.tolerance,
+                                    scene_.nonlocal.max_iterations, state_.fluidity);
+}
+
+void ContinuumSolver::plastic_update() {
+  const Grid& g = grid_;
+  const double dt = state_.dt;
+  const double damping_time = scene_.numerics.elastic_damping * g.h / wave_speed_;
+  const Eigen::Matrix3d identity = Eigen::Matrix3d::Identity();
+  for (size_t c = 0; c < g.cells(); ++c) {
+    if (!carries_stress(c)) {
+      std::fill_n(&state_.stress[6 * c], 6, 0.0);
+      std::fill_n(&state_.viscous_stress[6 * c], 6, 0.0);
+      continue;
+    }
+    Eigen::Matrix3d sigma = trial_[c];
+    if (!nonlocal_) {
+      yield_.return_to_yield(sigma, state_.phi[c], trial_rate_[c]);
+    } else if (!trial_material_[c]) {
+      sigma.setZero();  // no tension
+    } else {
+      // Plastic shear rate g mu, implicit in tau: tau = tau_tr p / (p + G dt g).
+      const double p = pressure(sigma), fluidity = std::max(state_.fluidity[c], 0.0);
+      sigma = (sigma + p * identity) * (p / (p + moduli_.shear * dt * fluidity)) - p * identity;
+    }
+    store_stress(state_.stress, c, sigma);
+    store_stress(state_.viscous_stress, c, (damping_time / dt) * (sigma - rotated_[c]));
+  }
 }
 
 void ContinuumSolver::transport() {
@@ -515,6 +569,7 @@ void ContinuumSolver::restore(const ContinuumSolverState& saved) {
   check("phi", f.phi.size(), cells);
   check("level_set", f.level_set.size(), cells);
   check("fill", f.fill.size(), cells);
+  check("fluidity", f.fluidity.size(), cells);
   check("plate_solid_fraction", saved.plate_solid_fraction.size(), cells);
   state_ = f;
   solid_fraction_ = saved.plate_solid_fraction;
@@ -598,7 +653,15 @@ void ContinuumSolver::step(double until) {
   }
   {
     ScopedPhase phase(timings_, phase_stress_);
-    update_stress(false);
+    trial_stress(false);
+  }
+  {
+    ScopedPhase phase(timings_, phase_fluidity_);
+    update_fluidity();
+  }
+  {
+    ScopedPhase phase(timings_, phase_stress_);
+    plastic_update();
   }
   {
     ScopedPhase phase(timings_, phase_transport_);

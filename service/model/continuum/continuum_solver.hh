@@ -17,6 +17,7 @@
 
 #include "model/continuum/boundaries.hh"
 #include "model/continuum/continuum_state.hh"
+#include "model/continuum/fluidity.hh"
 #include "model/grid.hh"
 #include "model/model_state.hh"
 #include "model/phase_timer.hh"
@@ -72,6 +73,8 @@ class ContinuumSolver {
   double dt() const;  ///< the step size the next step() will use, tau
   double wave_speed() const;  ///< c_p = sqrt((K + 4G/3) / rho_min), d / tau
   const PhaseTimings& timings() const { return timings_; }
+  /// Iterations and residual of the last fluidity solve (nonlocal rheology).
+  const FluiditySolveReport& fluidity_report() const { return fluidity_report_; }
 
   // --- fields at cell centres, flat x fastest then y then z (grid.hh) ---
   const std::vector<double>& phi() const;        ///< packing fraction
@@ -117,8 +120,18 @@ class ContinuumSolver {
   /// velocity extended to empty nodes.
   void apply_constraints();
   /// Stress from the new velocity: objective rotation, elastic increment,
-  /// upwind convection (unless `frozen`), radial return.
+  /// upwind convection (unless `frozen`), then the plastic update of the
+  /// rheology (radial return, or the nonlocal fluidity solve and the scaling
+  /// p / (p + G dt g)). The three parts below in order.
   void update_stress(bool frozen);
+  /// Elastic trial stress of every cell carrying stress, and
+  /// with the nonlocal rheology the local fluidity and 1/xi^2 of each cell.
+  void trial_stress(bool frozen);
+  /// Nonlocal rheology: the fluidity g from (1 - xi^2 lap) g = g_loc over
+  /// the cells carrying stress (fluidity.hh); nothing with the local rheology.
+  void update_fluidity();
+  /// Plastic update of the trial stresses and the elastic-damping stress.
+  void plastic_update();
   /// phi (continuity) and level set advected, level set reinitialised every
   /// numerics.reinit_every steps, fill recomputed. Uses the cell-centre
   /// velocities of the last update_stress(false) (the velocity does not change
@@ -159,9 +172,19 @@ class ContinuumSolver {
   std::vector<double> solid_fraction_;  ///< per cell, inside the plate
   std::vector<double> hourglass_scratch_;
   std::vector<double> cell_velocity_;  ///< cell-centre velocity of this step, 3 per cell (update_stress)
+  bool nonlocal_ = false;              ///< material.rheology == "nonlocal"
+  // Scratch of one stress update, per cell (trial_stress -> plastic_update):
+  std::vector<Eigen::Matrix3d> rotated_;  ///< old stress after the objective rotation, m g / d^2
+  std::vector<Eigen::Matrix3d> trial_;    ///< elastic trial stress, m g / d^2
+  std::vector<double> trial_rate_;     ///< shear rate gamma_dot of the cell's L, 1/tau (mu(I))
+  std::vector<char> trial_material_;   ///< carries stress with trial p > 0 (nonlocal: the fluidity domain)
+  std::vector<double> g_loc_;          ///< local fluidity, 1/tau (nonlocal)
+  std::vector<double> inv_xi2_;        ///< 1 / xi^2, 1/d^2 (nonlocal)
+  FluiditySolveReport fluidity_report_;  ///< the last fluidity solve
   double wave_speed_ = 0;  ///< c_p of the last update_time_step()
   double mass_floor_ = 0;  ///< node mass below which a node is empty, m
-  int phase_commands_, phase_velocity_, phase_constraints_, phase_stress_, phase_transport_, phase_checks_;
+  int phase_commands_, phase_velocity_, phase_constraints_, phase_stress_, phase_fluidity_, phase_transport_,
+      phase_checks_;
 };
 
 }  // namespace granflow

@@ -21,7 +21,8 @@ struct ContinuumState {
         viscous_stress(6 * g.cells(), 0.0),
         phi(g.cells(), 0.0),
         level_set(g.cells(), 0.0),
-        fill(g.cells(), 0.0) {}
+        fill(g.cells(), 0.0),
+        fluidity(g.cells(), 0.0) {}
 
   // --- nodes ---
   std::vector<double> velocity;   ///< u, 3 per node (x, y, z), sqrt(g d)
@@ -36,6 +37,10 @@ struct ContinuumState {
   std::vector<double> phi;        ///< packing fraction of the material in the cell
   std::vector<double> level_set;  ///< signed distance to the free surface, d, negative in material
   std::vector<double> fill;       ///< fraction of the cell volume holding material, 0..1
+  /// Granular fluidity g = gamma_dot_p / mu of the nonlocal rheology, 1/tau
+  /// (fluidity.hh); 0 outside the material and with the local rheology. The
+  /// warm start of the next step's solve.
+  std::vector<double> fluidity;
 
   // --- clocks and boundary state ---
   double time = 0.0;          ///< simulated time, tau

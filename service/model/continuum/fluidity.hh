@@ -1,0 +1,59 @@
+// Nonlocal granular fluidity (Kamrin & Koval, PRL 2012; Henann & Kamrin,
+// PNAS 2013): the fluidity g = gamma_dot_p / mu (1/tau per unit friction) at
+// cell centres obeys
+//
+//   g - xi^2 lap g = g_loc,
+//   g_loc = sqrt(p / (rho_s d^2)) (mu - mu_s) / (b mu)  for mu > mu_s, else 0,
+//   xi    = A d / sqrt(|mu - mu_s|), capped at xi_max,
+//
+// with dg/dn = 0 wherever the material ends (walls, base, orifice, free
+// surface, plate, disconnected cells). The stress update then scales the
+// trial deviator by p / (p + G dt g) (the papers' implicit update; stress
+// phase, continuum_solver.cc).
+//
+// Discretised on the cells of the material with the 5-point (7-point in 3D)
+// Laplacian, a neighbour outside the material contributing no flux, and
+// divided by xi^2 so the system is symmetric positive definite:
+//
+//   (1/xi_c^2) g_c - sum_{n in material} (g_n - g_c) / h_cn^2 = g_loc_c / xi_c^2,
+//
+// solved by Jacobi-preconditioned conjugate gradients warm-started from the
+// last step's g, serially in a fixed order (same bits every run).
+#pragma once
+
+#include <vector>
+
+#include "model/grid.hh"
+#include "model/scene.hh"
+
+namespace granflow {
+
+/// The local part of the nonlocal update at one cell, from the elastic trial.
+struct LocalFluidity {
+  double mu = 0;      ///< friction after the implicit local update, tau_bar / p
+  double g_loc = 0;   ///< local fluidity at that friction, 1/tau
+  double inv_xi2 = 0; ///< 1 / xi^2 at that friction, 1/d^2 (at least 1 / xi_max^2)
+};
+
+/// The implicit local update (xi -> 0): tau = tau_tr - G dt g_loc(mu) mu p with
+/// mu = tau / p, solved for mu; linear in mu since g_loc mu is:
+///   mu = (mu_tr + c mu_s) / (1 + c),  c = G dt / (b d sqrt(p rho_s))   (mu_tr > mu_s),
+/// mu = mu_tr below mu_s. Then g_loc(mu) and xi(mu). p > 0, in m g / d^2.
+LocalFluidity local_fluidity(const NonlocalParams& law, double mu_trial, double mu_s, double pressure,
+                             double shear_modulus, double dt);
+
+/// Outcome of one fluidity solve.
+struct FluiditySolveReport {
+  int iterations = 0;     ///< CG iterations taken
+  double residual = 0;    ///< final |r| / |rhs| (0 when the right-hand side is 0)
+};
+
+/// Solves the screened Poisson problem above on the cells with
+/// material[c] != 0; `fluidity` holds the warm start on entry and the solution
+/// on return (cells outside the material are set to 0). Stops at relative
+/// residual `tolerance` or after `max_iterations`.
+FluiditySolveReport solve_fluidity(const Grid& grid, const std::vector<char>& material,
+                                   const std::vector<double>& g_loc, const std::vector<double>& inv_xi2,
+                                   double tolerance, int max_iterations, std::vector<double>& fluidity);
+
+}  // namespace granflow
