@@ -135,6 +135,9 @@ std::vector<SceneKey> make_keys() {
       key("orifice", "beverloo_k", "d",
           "Beverloo's k: the free-fall arch that caps the outflow spans width - k d",
           +[](Scene& s) { return &s.orifice.beverloo_k; }, at_least(0)),
+      key("orifice", "exit_cap", "",
+          "cap the downward speed over the slot by the free fall from that arch (false: the stress-free exit alone)",
+          +[](Scene& s) { return &s.orifice.exit_cap; }),
       // [push]
       key("push", "x_min", "d",
           "left end of the pushed base section; <= x_max",

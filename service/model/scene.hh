@@ -39,8 +39,9 @@ struct MaterialParams {
   double bulk_modulus = 2000.0;   ///< K, m g / d^2
   double shear_modulus = 2000.0;  ///< G, m g / d^2
   /// Plastic flow: "local" (Drucker-Prager radial return onto mu_y(phi), [yield])
-  /// or "nonlocal" (granular fluidity with mu_s = mu_y(phi), [nonlocal]).
-  std::string rheology = "local";
+  /// or "nonlocal" (granular fluidity with mu_s = mu_y(phi), [nonlocal]); the
+  /// default nonlocal measures better against the DEM (docs/calibration.md).
+  std::string rheology = "nonlocal";
 };
 
 /// Drucker-Prager yield mu_y(phi) = clamp(mu_0 + beta (phi - phi_0), mu_min, mu_max),
@@ -78,7 +79,10 @@ struct OrificeParams {
   bool open = false;     ///< open at t = 0
   /// Beverloo's k: the free-fall arch over the slot spans width - beverloo_k d
   /// (particles cannot use the last ~d/2 at each edge), d.
-  double beverloo_k = 1.3;
+  double beverloo_k = 1.2;
+  /// Cap the downward speed over the slot by the free fall from that arch;
+  /// false: no cap, the stress-free exit alone (issue 12: does Beverloo come out of the rheology?).
+  bool exit_cap = true;
 };
 
 /// Rigid plate in the base section x_min..x_max, moving up at `speed`.

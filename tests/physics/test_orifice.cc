@@ -4,6 +4,8 @@
 // it again brings the pile back to rest.
 #include <gtest/gtest.h>
 
+#include <string>
+
 #include "scenes.hh"
 
 namespace granflow {
@@ -55,8 +57,15 @@ TEST(Orifice, MassInTheSiloPlusDischargedIsConserved) {
   EXPECT_LT(std::abs(balance), 0.01);
 }
 
-TEST(Orifice, ClosingBringsThePileToRest) {
-  ContinuumSolver solver(pile(6.0));
+/// The closed pile's rest, per rheology: the decay 5 -> 20 tau after closing
+/// must reach `decay` (local 0.18 measured; the nonlocal pile settles faster
+/// at first, 0.077 against 0.083 after 5 tau, and then creeps at the same
+/// 0.016 as the local one: 0.21 measured, bound 0.25).
+void closing_brings_the_pile_to_rest(const char* rheology, double decay) {
+  Scene s = pile(6.0);
+  s.material.rheology = rheology;
+  if (std::string(rheology) == "local") s.orifice.beverloo_k = 1.3;  // its calibrated k
+  ContinuumSolver solver(s);
   const double leaving = discharge(solver);
   const double flowing = test::max_speed(solver);
   solver.set_orifice_open(false);
@@ -65,15 +74,20 @@ TEST(Orifice, ClosingBringsThePileToRest) {
   solver.advance_to(23.0);
   const double after_20 = test::max_speed(solver);
   const double extra = solver.discharged_mass() - leaving;
-  std::printf("open: max speed %.3g; closed: %.3g after 5 tau, %.3g after 20 tau; discharged after closing %.3g m\n",
-              flowing, after_5, after_20, extra);
+  std::printf("%s: open: max speed %.3g; closed: %.3g after 5 tau, %.3g after 20 tau; discharged after closing %.3g m\n",
+              rheology, flowing, after_5, after_20, extra);
   EXPECT_GT(flowing, 0.5);
   // The open slot's speed is capped by the free-fall arch (2.05 at 6 d; 3.15
   // before the cap), the residual creep 20 tau after closing is not (0.021;
   // 0.024 before): bound it by 1.5 % of the flowing speed and a decay.
   EXPECT_LT(after_20, 0.015 * flowing);
-  EXPECT_LT(after_20, 0.2 * after_5);
+  EXPECT_LT(after_20, decay * after_5) << rheology;
   EXPECT_EQ(extra, 0.0);
+}
+
+TEST(Orifice, ClosingBringsThePileToRest) {
+  closing_brings_the_pile_to_rest("local", 0.2);
+  closing_brings_the_pile_to_rest("nonlocal", 0.25);
 }
 
 }  // namespace

@@ -1,4 +1,4 @@
-// Verification 3: simple shear of a patch. Past yield the stress carries
+// Verification 3: simple shear of a patch, local rheology (material.rheology = "local"). Past yield the stress carries
 // tau_bar = mu_y(phi) p (1e-6 relative) with p unchanged; below yield the
 // response is elastic with shear modulus G (1 %). The expected friction is
 // written here from the stated laws and the default numbers (DESIGN.md §3),
@@ -28,6 +28,7 @@ ShearResult shear_patch(double strain, double phi, double rate = 0.05, bool rate
   Scene s = test::patch(4, 4, 1.0);
   s.material.phi = phi;
   s.yield = YieldParams{};  // the default, phi-dependent Drucker-Prager law
+  s.material.rheology = "local";  // the return onto mu_y (the nonlocal update: test_nonlocal_fluidity)
   s.yield.rate_dependent = rate_dependent;
   ContinuumSolver solver(s);
   test::set_uniform_stress(solver, -10.0 * Eigen::Matrix3d::Identity());

@@ -38,6 +38,8 @@ inline void expect_same_scene(const Scene& a, const Scene& b) {
   EXPECT_EQ(a.orifice.center, b.orifice.center);
   EXPECT_EQ(a.orifice.width, b.orifice.width);
   EXPECT_EQ(a.orifice.open, b.orifice.open);
+  EXPECT_EQ(a.orifice.beverloo_k, b.orifice.beverloo_k);
+  EXPECT_EQ(a.orifice.exit_cap, b.orifice.exit_cap);
   EXPECT_EQ(a.push.x_min, b.push.x_min);
   EXPECT_EQ(a.push.x_max, b.push.x_max);
   EXPECT_EQ(a.push.speed, b.push.speed);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace granflow {
 
@@ -122,7 +123,10 @@ void Boundaries::constrain(ContinuumState& state) const {
   std::vector<double> base_closed(grid_.nx + 1), outflow_cap(grid_.nx + 1), plate_cover(grid_.nx + 1);
   for (int i = 0; i <= grid_.nx; ++i) {
     base_closed[i] = 1.0 - node_open_fraction(state, i);
-    outflow_cap[i] = base_closed[i] < 1.0 ? node_outflow_cap(state, i) : 0.0;
+    const bool uncapped = !orifice_.exit_cap && state.orifice_open;
+    outflow_cap[i] = base_closed[i] >= 1.0 ? 0.0
+                     : uncapped             ? std::numeric_limits<double>::infinity()
+                                            : node_outflow_cap(state, i);
     const double x = grid_.node_x(i);
     plate_cover[i] = plate_coverage(std::max(0.0, x - 0.5 * grid_.h), std::min(grid_.width(), x + 0.5 * grid_.h));
   }
