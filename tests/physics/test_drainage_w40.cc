@@ -2,12 +2,12 @@
 // depth 8, slot 6 d, from the LAMMPS packing packing_W40.txt: the shipped
 // scene config/silo_w40.toml). The discharge rate must become steady (the two
 // halves of 5-20 tau within 10 % of each other) and lie within 10 % of the
-// DEM's 72.3 particles per tau (the defaults give 68.6: -5 %); the flowing
+// DEM's 72.3 particles per tau (the defaults give 71.5: -1 %); the flowing
 // zone must widen with height and its width match the DEM's (FWHM of -v_z
 // 4.4, 8.5 and 16.1 d at z = 0.5, 5.5 and 10.5, from
-// ../shared/reference/dem/README.md) within 25 % at each height (the defaults
-// give 3.8, 10.3, 13.4 d: -14 %, +21 %, -17 %; the local rheology has no
-// length scale to set the width, issue 12).
+// ../shared/reference/dem/README.md) within 25 % at each height (the default
+// nonlocal rheology gives 4.0, 8.1, 13.5 d: -9 %, -5 %, -16 %; the local one
+// 3.9, 9.6, 13.4 d, issue 12).
 #include <gtest/gtest.h>
 
 #include <cmath>
