@@ -38,6 +38,10 @@ struct MaterialParams {
   std::vector<std::pair<double, double>> phi_profile;
   double bulk_modulus = 2000.0;   ///< K, m g / d^2
   double shear_modulus = 2000.0;  ///< G, m g / d^2
+  /// Plastic flow: "local" (Drucker-Prager radial return onto mu_y(phi), [yield])
+  /// or "nonlocal" (granular fluidity with mu_s = mu_y(phi), [nonlocal]); the
+  /// default nonlocal measures better against the DEM (docs/calibration.md).
+  std::string rheology = "nonlocal";
 };
 
 /// Drucker-Prager yield mu_y(phi) = clamp(mu_0 + beta (phi - phi_0), mu_min, mu_max),
@@ -56,6 +60,18 @@ struct YieldParams {
   double inertial_i0 = 0.3;     ///< I_0 of mu(I)
 };
 
+/// Nonlocal granular fluidity (Kamrin & Koval 2012, Henann & Kamrin 2013;
+/// model/continuum/fluidity.hh), used with material.rheology = "nonlocal".
+/// The static friction mu_s is the yield law's mu_y(phi) ([yield]), so it keeps
+/// the packing dependence the particles feed back.
+struct NonlocalParams {
+  double a = 0.48;             ///< A: xi = A d / sqrt(|mu - mu_s|)
+  double b = 0.9377;           ///< b: g_loc = sqrt(p / (rho_s d^2)) (mu - mu_s) / (b mu)
+  double xi_max = 10.0;        ///< cap of the cooperativity length xi, d
+  double tolerance = 1e-6;     ///< relative residual of the fluidity solve
+  int max_iterations = 200;    ///< conjugate-gradient iterations per step at most
+};
+
 /// Slot orifice in the base, across the whole depth.
 struct OrificeParams {
   double center = 75.0;  ///< x of the slot centre, d
@@ -63,7 +79,10 @@ struct OrificeParams {
   bool open = false;     ///< open at t = 0
   /// Beverloo's k: the free-fall arch over the slot spans width - beverloo_k d
   /// (particles cannot use the last ~d/2 at each edge), d.
-  double beverloo_k = 1.3;
+  double beverloo_k = 1.2;
+  /// Cap the downward speed over the slot by the free fall from that arch;
+  /// false: no cap, the stress-free exit alone (issue 12: does Beverloo come out of the rheology?).
+  bool exit_cap = true;
 };
 
 /// Rigid plate in the base section x_min..x_max, moving up at `speed`.
@@ -124,6 +143,7 @@ struct Scene {
   GridParams grid;
   MaterialParams material;
   YieldParams yield;
+  NonlocalParams nonlocal;
   OrificeParams orifice;
   PushParams push;
   WallParams walls;
