@@ -1,16 +1,18 @@
-// Coarse graining of the deposited packing fraction along x (issue 12 item 6).
-// The cloud-in-cell deposition (deposition.hh) sees ~57 particles per seed
-// cell (2.5 x 8 x 2.5 d): its phi carries counting noise of about 1 % from
-// cell to cell, which the yield law's beta = 4 turns into friction noise and
-// the stress into a patchy cell-scale pattern (the seed silo at rest: 0.90 %
-// checkerboard content in p with the particles, 0.19 % with uniform phi).
-// The continuum's phi is therefore the deposited one convolved along x with a
-// kernel of standard deviation L (d), n = round(2 L^2 / h^2) passes of
+// Coarse graining of the deposited packing fraction along x (issue 12 item 6),
+// an option (discrete.phi_smoothing, default off). The cloud-in-cell
+// deposition (deposition.hh) sees ~57 particles per seed cell (2.5 x 8 x
+// 2.5 d): its phi carries counting noise of about 1 % from cell to cell,
+// which the yield law's beta = 4 turns into friction noise and the stress into
+// a patchy cell-scale pattern (the seed silo at rest: 0.90 % checkerboard
+// content in p with the local rheology, 0.46 % nonlocal, 0.19 % with uniform
+// phi). With the option, the continuum's phi is the deposited one convolved
+// along x with a kernel of standard deviation L (d), n = round(2 L^2 / h^2)
+// passes of
 //   f_i <- (f_i-1 + 2 f_i + f_i+1) / 4      (variance h^2 / 2 each),
 // reflected at the walls, so every pass conserves the solid in each row and
 // the width in d does not depend on the grid. Only x: along z the filter
-// would smear the free surface (the phi error rose from 0.013 to 0.015 at
-// 6 d), and in quasi-2D scenes y is one layer the deposition already averages.
+// smears the free surface. Why it is off: docs/benchmarks.md, "Coarse
+// graining of phi".
 #pragma once
 
 #include <vector>
