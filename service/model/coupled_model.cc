@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 
-#include "model/continuum/level_set.hh"
 #include "model/discrete/cell_strain.hh"
 #include "model/discrete/coarse_graining.hh"
 #include "model/discrete/free_fall.hh"
@@ -20,6 +19,13 @@ double next_uniform(std::uint64_t& state) {
   z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
   z ^= z >> 31;
   return double(z >> 11) * 0x1.0p-53;
+}
+
+/// The largest particle diameter, at least 1 d (the unit), d.
+double largest_diameter(const Particles& p) {
+  double largest = 1.0;
+  for (double d : p.diameter) largest = std::max(largest, d);
+  return largest;
 }
 
 /// Mean deposited solid fraction of the bulk cells (those above 0.4), the
@@ -40,7 +46,7 @@ CoupledModel::CoupledModel(const Scene& scene, Particles particles)
       continuum_(scene),
       particles_(std::move(particles)),
       relaxation_(walls()),  // continuum_ and scene_ are built before relaxation_
-      landing_(scene.container.width, scene.container.depth, 1.0),
+      landing_(scene.container.width, scene.container.depth, largest_diameter(particles_)),
       recycle_state_(std::uint64_t(scene.discrete.recycle_seed)) {
   if (!(discrete_.relaxation > 0 && discrete_.relaxation <= 1)) throw ConfigError("discrete.relaxation must be in (0, 1]");
   if (discrete_.sweeps < 0) throw ConfigError("discrete.sweeps must be >= 0");
@@ -52,8 +58,7 @@ CoupledModel::CoupledModel(const Scene& scene, Particles particles)
   unrelaxed_strain_.assign(g.cells(), 0.0);
   initial_count_ = particles_.size();
   fall_speed_.assign(particles_.size(), 0.0);
-  for (double d : particles_.diameter) diameter_max_ = std::max(diameter_max_, d);
-  landing_ = LandingSurface(scene.container.width, scene.container.depth, diameter_max_);
+  diameter_max_ = largest_diameter(particles_);
   for (std::int64_t id : particles_.id) next_id_ = std::max(next_id_, id + 1);
 }
 
@@ -168,7 +173,7 @@ void CoupledModel::advect() {
   carried_.assign(n, 1);
   falling_.clear();
   for (size_t p = 0; p < n; ++p)
-    if (fall_speed_[p] > 0 || level_set_at(g, surface, particles_.x[p], particles_.y[p], particles_.z[p]) > kDetachedHeight)
+    if (fall_speed_[p] > 0 || interpolate_cells(g, surface, particles_.x[p], particles_.y[p], particles_.z[p]) > kDetachedHeight)
       carried_[p] = 0, falling_.push_back(p);
   for (size_t p = 0; p < n; ++p) {
     if (!carried_[p]) continue;

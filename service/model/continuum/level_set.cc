@@ -17,40 +17,6 @@ void fill_from_level_set(const Grid& g, const std::vector<double>& level_set,
 
 namespace {
 
-/// Lower cell index and weight of the upper one along an axis of n cells of
-/// size h, for the trilinear interpolation between cell centres; the weight is
-/// clamped to [0, 1] so a point beyond the outer centres takes their value.
-struct CentreWeights {
-  int i0, i1;
-  double w1;
-};
-
-CentreWeights clamped_centres(double coordinate, double h, int n) {
-  if (n < 2) return {0, 0, 0.0};
-  const double u = coordinate / h - 0.5;
-  const int i0 = std::clamp(int(std::floor(u)), 0, n - 2);
-  return {i0, i0 + 1, std::clamp(u - i0, 0.0, 1.0)};
-}
-
-}  // namespace
-
-double level_set_at(const Grid& g, const std::vector<double>& level_set, double x, double y, double z) {
-  const CentreWeights ax = clamped_centres(x, g.h, g.nx), az = clamped_centres(z, g.h, g.nz);
-  // Periodic in y: centre j is at (j + 1/2) hy, centre ny is centre 0.
-  int j0 = 0, j1 = 0;
-  double wy = 0;
-  if (g.ny > 1) {
-    const double v = y / g.hy - 0.5, fl = std::floor(v);
-    j0 = g.wrap_y(int(fl)), j1 = g.wrap_y(int(fl) + 1), wy = v - fl;
-  }
-  auto at = [&](int i, int j, int k) { return level_set[g.cell(i, j, k)]; };
-  auto row = [&](int j, int k) { return (1 - ax.w1) * at(ax.i0, j, k) + ax.w1 * at(ax.i1, j, k); };
-  auto layer = [&](int k) { return (1 - wy) * row(j0, k) + wy * row(j1, k); };
-  return (1 - az.w1) * layer(az.i0) + az.w1 * layer(az.i1);
-}
-
-namespace {
-
 /// Neighbours of a cell along the axes that exist (x, z always; y when ny > 1).
 struct Neighbours {
   size_t index[6];

@@ -22,8 +22,4 @@ void fill_from_level_set(const Grid& g, const std::vector<double>& level_set,
 /// contour is left unchanged.
 void reinitialize_level_set(const Grid& g, std::vector<double>& level_set);
 
-/// psi at the point (x, y, z), d: trilinear between the cell centres around
-/// it (periodic in y; beyond the outermost centres the nearest one's value).
-double level_set_at(const Grid& g, const std::vector<double>& level_set, double x, double y, double z);
-
 }  // namespace granflow

@@ -128,4 +128,15 @@ void interpolate_nodes(const Grid& grid, const std::vector<double>& node_values,
   }
 }
 
+double interpolate_cells(const Grid& grid, const std::vector<double>& cell_values, double x, double y, double z) {
+  const AxisWeights ax = clamped_cic(x, 1 / grid.h, grid.nx), az = clamped_cic(z, 1 / grid.h, grid.nz);
+  const AxisWeights ay = periodic_cic(y, 1 / grid.hy, grid.ny);
+  auto row = [&](int j, int k) {
+    const double* f = &cell_values[grid.cell(0, j, k)];
+    return (1 - ax.w1) * f[ax.i0] + ax.w1 * f[ax.i1];
+  };
+  auto layer = [&](int k) { return (1 - ay.w1) * row(ay.i0, k) + ay.w1 * row(ay.i1, k); };
+  return (1 - az.w1) * layer(az.i0) + az.w1 * layer(az.i1);
+}
+
 }  // namespace granflow

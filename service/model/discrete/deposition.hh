@@ -21,6 +21,11 @@
 // and z (and in y away from the periodic seam) is reproduced exactly. Outside
 // the node range in x or z the nearest boundary values are used (no
 // extrapolation).
+//
+// interpolate_cells: a scalar cell field (one value per cell, Grid::cell()) at
+// one point, trilinear between the cell centres around it with the deposit's
+// cloud-in-cell weights (the adjoint of depositing a point there), so beyond
+// the outermost centres in x or z it takes the nearest one's value.
 #pragma once
 
 #include <vector>
@@ -50,5 +55,9 @@ struct ParticleVectors {
 /// nodes over a discrete interval (sum of u dt, d).
 void interpolate_nodes(const Grid& grid, const std::vector<double>& node_values, const Particles& p,
                        ParticleVectors& out);
+
+/// The cell field `cell_values` (size grid.cells()) at the point (x, y, z), d:
+/// e.g. the level set's height above the free surface at a particle centre.
+double interpolate_cells(const Grid& grid, const std::vector<double>& cell_values, double x, double y, double z);
 
 }  // namespace granflow
