@@ -133,7 +133,9 @@ std::vector<unsigned char> serialized(granflow::FieldFrame frame) {
   return std::vector<unsigned char>(payload.data, payload.data + payload.length);
 }
 
-/// A subscriber of one unit's fields that keeps every frame with its arrival time.
+/// A subscriber of one unit's fields that keeps every frame with the time its
+/// writer wrote it (the sample's source timestamp, s of the system clock): the
+/// replay's pacing, which a late wake-up of this reader does not blur.
 class FrameRecorder : public fdds::DataReaderListener {
  public:
   FrameRecorder(Participant& participant, const std::string& unit)
@@ -149,7 +151,7 @@ class FrameRecorder : public fdds::DataReaderListener {
       if (info.valid_data) {
         std::lock_guard lock(mutex_);
         frames_.push_back(frame);
-        arrived_.push_back(Clock::now());
+        written_.push_back(1e-9 * double(info.source_timestamp.to_ns()));
       }
   }
   size_t count() {
@@ -160,9 +162,10 @@ class FrameRecorder : public fdds::DataReaderListener {
     std::lock_guard lock(mutex_);
     return frames_;
   }
-  std::vector<Clock::time_point> arrived() {
+  /// Write time of each frame, s (system clock).
+  std::vector<double> written() {
     std::lock_guard lock(mutex_);
-    return arrived_;
+    return written_;
   }
   /// Waits up to `seconds` for at least `n` frames.
   bool wait_for(size_t n, double seconds) {
@@ -189,7 +192,7 @@ class FrameRecorder : public fdds::DataReaderListener {
   fdds::DataReader* reader_;
   std::mutex mutex_;
   std::vector<granflow::FieldFrame> frames_;
-  std::vector<Clock::time_point> arrived_;
+  std::vector<double> written_;
 };
 
 std::unique_ptr<ChildProcess> start_replay(std::vector<std::string> args) {
@@ -197,26 +200,26 @@ std::unique_ptr<ChildProcess> start_replay(std::vector<std::string> args) {
   return std::make_unique<ChildProcess>(args);
 }
 
-/// How frame arrivals compare with the offsets they were due at.
+/// How the frames' write times compare with the offsets they were due at.
 struct TimingError {
-  double span = 0, expected_span = 0;  ///< s from the first to the last frame: arrived, due
-  double worst = 0;                    ///< s: the largest |arrived - due| of one frame (offsets from the first)
+  double span = 0, expected_span = 0;  ///< s from the first to the last frame: written, due
+  double worst = 0;                    ///< s: the largest |written - due| of one frame (offsets from the first)
   double worst_relative = 0;           ///< that error over its offset
   size_t off = 0;                      ///< frames off by more than 20 % of their offset + 10 ms
   double span_error() const { return span / expected_span - 1; }
 };
 
 /// `due[k]`: s after frame 0 that frame k was due.
-TimingError timing_error(const std::vector<Clock::time_point>& arrived, const std::vector<double>& due) {
+TimingError timing_error(const std::vector<double>& written, const std::vector<double>& due) {
   TimingError e;
-  for (size_t k = 1; k < arrived.size() && k < due.size(); ++k) {
-    const double got = std::chrono::duration<double>(arrived[k] - arrived[0]).count();
+  for (size_t k = 1; k < written.size() && k < due.size(); ++k) {
+    const double got = written[k] - written[0];
     const double err = std::abs(got - due[k]);
     if (err > e.worst) e.worst = err, e.worst_relative = err / due[k];
     if (err > 0.2 * due[k] + 0.01) ++e.off;
   }
-  e.span = std::chrono::duration<double>(arrived.back() - arrived.front()).count();
-  e.expected_span = due[arrived.size() - 1];
+  e.span = written.back() - written.front();
+  e.expected_span = due[written.size() - 1];
   return e;
 }
 
@@ -260,7 +263,7 @@ void make_v2(const std::string& v1, const std::string& v2) {
 }  // namespace
 
 // Issue 6, test 1 (on `granflow run` files until granflowd records): the
-// frames arrive byte-equal to the file's, in order, at the recorded timing
+// frames arrive byte-equal to the file's, in order, written at the recorded timing
 // (sim time x seconds per tau) divided by the rate, within 20 %.
 TEST(GranreplayPlay, FramesAreByteEqualAtTheScaledTimingForTwoRates) {
   TempDir tmp;
@@ -290,7 +293,7 @@ TEST(GranreplayPlay, FramesAreByteEqualAtTheScaledTimingForTwoRates) {
     ASSERT_TRUE(rc) << "granreplay did not end after the last frame\n" << replay->err();
     EXPECT_EQ(*rc, 0) << replay->err();
     const auto frames = recorder.frames();
-    const auto arrived = recorder.arrived();
+    const auto written = recorder.written();
     ASSERT_EQ(frames.size(), 20u) << "every frame once, none twice";
     for (size_t i = 0; i < frames.size(); ++i) {
       EXPECT_EQ(frames[i].sim_time(), times[i]) << "frame " << i;
@@ -299,7 +302,7 @@ TEST(GranreplayPlay, FramesAreByteEqualAtTheScaledTimingForTwoRates) {
     // Timing: each arrival against its recorded offset / rate.
     std::vector<double> due;
     for (const double t : times) due.push_back((t - times[0]) * spt / rate);
-    expect_scaled_timing(timing_error(arrived, due), frames.size(), "granflow run file, rate " + std::to_string(rate));
+    expect_scaled_timing(timing_error(written, due), frames.size(), "granflow run file, rate " + std::to_string(rate));
   }
 }
 
@@ -437,7 +440,7 @@ TEST(GranreplayPlay, V2RecordingIsTimedByWallTimeAndRepublishesStatusAndState) {
   const auto rc = replay->wait_for(10);
   ASSERT_TRUE(rc) << replay->err();
   EXPECT_EQ(*rc, 0) << replay->err();
-  expect_scaled_timing(timing_error(recorder.arrived(), wall), 12, "v2 file by its wall times, rate 1");
+  expect_scaled_timing(timing_error(recorder.written(), wall), 12, "v2 file by its wall times, rate 1");
   const auto frames = recorder.frames();
   for (size_t k = 0; k < 12; ++k)
     EXPECT_TRUE(serialized(frames[k]) == serialized(frame_from_file(v2, k, "recorded"))) << "frame " << k;
@@ -563,7 +566,7 @@ TEST(GranreplayRecorded, ReplayOfAGranflowdRecordingRepublishesTheLiveFramesByte
     ASSERT_TRUE(rc) << replay->err();
     EXPECT_EQ(*rc, 0) << replay->err();
     const auto frames = recorder.frames();
-    const auto arrived = recorder.arrived();
+    const auto written = recorder.written();
     ASSERT_EQ(frames.size(), times.size());
     size_t compared = 0;
     for (size_t k = 0; k < frames.size(); ++k) {
@@ -579,6 +582,6 @@ TEST(GranreplayRecorded, ReplayOfAGranflowdRecordingRepublishesTheLiveFramesByte
     for (const double w : wall) due.push_back((w - wall[0]) / rate);
     std::cout << "recorded by granflowd: " << frames.size() << " frames, " << compared
               << " byte-compared with the live ones\n";
-    expect_scaled_timing(timing_error(arrived, due), frames.size(), "granflowd recording, rate " + std::to_string(rate));
+    expect_scaled_timing(timing_error(written, due), frames.size(), "granflowd recording, rate " + std::to_string(rate));
   }
 }
