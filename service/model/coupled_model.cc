@@ -162,7 +162,8 @@ void CoupledModel::choose_relaxed() {
 void CoupledModel::advect() {
   const Grid& g = continuum_.grid();
   const WallGeometry w = walls();
-  interpolate_nodes(g, displacement_, particles_, moved_);
+  WorkerPool* pool = pool_.get();
+  interpolate_nodes(g, displacement_, particles_, moved_, pool);
   choose_relaxed();
   const size_t n = particles_.size();
   const double interval = continuum_.time() - time_of_discrete_;
@@ -170,18 +171,32 @@ void CoupledModel::advect() {
   // Particles above the material (free_fall.hh) are not carried: they fall
   // after the carried ones have moved, onto where those are now.
   const std::vector<double>& surface = continuum_.level_set();
-  carried_.assign(n, 1);
+  carried_.resize(n);
+  for_ranges(pool, n, kAdvectBlock, [&](size_t first, size_t end) {
+    for (size_t p = first; p < end; ++p)
+      carried_[p] = !(fall_speed_[p] > 0 ||
+                      interpolate_cells(g, surface, particles_.x[p], particles_.y[p], particles_.z[p]) > kDetachedHeight);
+  });
   falling_.clear();
   for (size_t p = 0; p < n; ++p)
-    if (fall_speed_[p] > 0 || interpolate_cells(g, surface, particles_.x[p], particles_.y[p], particles_.z[p]) > kDetachedHeight)
-      carried_[p] = 0, falling_.push_back(p);
-  for (size_t p = 0; p < n; ++p) {
-    if (!carried_[p]) continue;
-    const double dx = moved_.x[p], dy = moved_.y[p], dz = moved_.z[p];
-    // Not relaxed and at rest: left where it is.
-    if (!active_[p] && std::sqrt(dx * dx + dy * dy + dz * dz) < rest_distance) continue;
-    move_inside(p, particles_.x[p] + dx, particles_.y[p] + dy, particles_.z[p] + dz, w);
-  }
+    if (!carried_[p]) falling_.push_back(p);
+  // The carried ones move on the pool, each its own; their corrections are kept
+  // per block and counted in particle order, as one loop would count them.
+  block_pushes_.resize((n + kAdvectBlock - 1) / kAdvectBlock);
+  for_ranges(pool, n, kAdvectBlock, [&](size_t first, size_t end) {
+    std::vector<double>& pushes = block_pushes_[first / kAdvectBlock];
+    pushes.clear();
+    for (size_t p = first; p < end; ++p) {
+      if (!carried_[p]) continue;
+      const double dx = moved_.x[p], dy = moved_.y[p], dz = moved_.z[p];
+      // Not relaxed and at rest: left where it is.
+      if (!active_[p] && std::sqrt(dx * dx + dy * dy + dz * dz) < rest_distance) continue;
+      const Placement placed = move_inside(p, particles_.x[p] + dx, particles_.y[p] + dy, particles_.z[p] + dz, w);
+      if (placed.push > 0) pushes.push_back(placed.push);
+    }
+  });
+  for (const std::vector<double>& pushes : block_pushes_)
+    for (double push : pushes) count_push(push);
   if (falling_.empty()) return;
   landing_.build(particles_, carried_);
   for (size_t p : falling_) {
@@ -189,12 +204,14 @@ void CoupledModel::advect() {
     const double landing_z = landing_.landing_height(particles_, x, y, z, particles_.diameter[p]);
     const FallResult fall = fall_through_interval(z, fall_speed_[p], interval, scene_.physics.gravity, landing_z);
     fall_speed_[p] = fall.speed;
-    if (move_inside(p, x, y, fall.z, w)) fall_speed_[p] = 0;  // stopped by the base or the plate: landed there
+    const Placement placed = move_inside(p, x, y, fall.z, w);
+    count_push(placed.push);
+    if (placed.z_stopped) fall_speed_[p] = 0;  // stopped by the base or the plate: landed there
     if (!active_[p]) active_[p] = 1, ++last_active_;  // relaxed against what it meets
   }
 }
 
-bool CoupledModel::move_inside(size_t p, double x, double y, double z, const WallGeometry& w) {
+CoupledModel::Placement CoupledModel::move_inside(size_t p, double x, double y, double z, const WallGeometry& w) {
   const double r = 0.5 * particles_.diameter[p];
   const double x_free = x, z_free = z;
   x = std::clamp(x, r, w.width - r);  // stopped at the side walls
@@ -206,14 +223,15 @@ bool CoupledModel::move_inside(size_t p, double x, double y, double z, const Wal
     z = std::max(z, w.plate_z + r);  // particles stay above the plate
   else if (!over_slot)
     z = std::max(z, r);  // stopped at the closed base
-  const double push = std::abs(x - x_free) + std::abs(z - z_free);
-  if (push > 0) {
-    ++particle_clamps_.pushed_inside;
-    particle_clamps_.total_push += push;
-    particle_clamps_.largest_push = std::max(particle_clamps_.largest_push, push);
-  }
   particles_.x[p] = x, particles_.y[p] = y, particles_.z[p] = z;
-  return z != z_free;
+  return {std::abs(x - x_free) + std::abs(z - z_free), z != z_free};
+}
+
+void CoupledModel::count_push(double push) {
+  if (!(push > 0)) return;
+  ++particle_clamps_.pushed_inside;
+  particle_clamps_.total_push += push;
+  particle_clamps_.largest_push = std::max(particle_clamps_.largest_push, push);
 }
 
 void CoupledModel::remove_discharged() {

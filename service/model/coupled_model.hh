@@ -50,7 +50,7 @@ class CoupledModel {
   void advance_to(double t);
   /// A discrete step now, whatever the interval.
   void discrete_step();
-  /// Threads of the relaxation (>= 1; 1 by default); the results do not depend on it.
+  /// Threads of the discrete step (>= 1; 1 by default); the results do not depend on it.
   void set_threads(int threads);
 
   // --- boundary commands ---
@@ -91,11 +91,21 @@ class CoupledModel {
   /// exceeds the tolerance and the cells around them; resets those cells.
   void choose_relaxed();
   /// Moves the particles by the accumulated displacement, stopped at walls
-  /// (with skip_rest: the relaxed ones and those not at rest).
+  /// (with skip_rest: the relaxed ones and those not at rest). The
+  /// interpolations, the detachment check and the carried particles' moves run
+  /// on the pool by blocks of kAdvectBlock particles.
   void advect();
+  /// What move_inside() changed: the correction |dx| + |dz| (0: none), d, and whether z was stopped.
+  struct Placement {
+    double push;
+    bool z_stopped;
+  };
   /// Puts particle p at (x, y, z) stopped at the side walls, the closed base
-  /// and the plate (counted in particle_clamps_), y wrapped; whether z was stopped.
-  bool move_inside(size_t p, double x, double y, double z, const WallGeometry& w);
+  /// and the plate, y wrapped. Writes particle p only (threads may place
+  /// different particles at once); the caller counts the correction (count_push()).
+  Placement move_inside(size_t p, double x, double y, double z, const WallGeometry& w);
+  /// Adds a correction of move_inside() (d; 0: none) to particle_clamps_.
+  void count_push(double push);
   /// Removes (or recycles) particles whose centre fell below the base.
   void remove_discharged();
   /// Puts particle n back on the free surface at a pseudo-random x.
@@ -109,7 +119,7 @@ class CoupledModel {
   Particles particles_;
   OverlapRelaxation relaxation_;
   LandingSurface landing_;             ///< the carried particles falling ones land on (rebuilt when any falls)
-  std::unique_ptr<WorkerPool> pool_;   ///< the relaxation's threads (null: the caller's only)
+  std::unique_ptr<WorkerPool> pool_;   ///< the discrete step's threads (null: the caller's only)
   PhaseTimings timings_;
   int phase_advect_, phase_relax_, phase_deposit_;
 
@@ -123,6 +133,8 @@ class CoupledModel {
   ParticleVectors moved_;              ///< interpolated displacement per particle, d
   std::vector<std::uint8_t> carried_;  ///< per particle: moved by the continuum at this discrete step (scratch)
   std::vector<size_t> falling_;        ///< particles above the material at this discrete step (scratch)
+  std::vector<std::vector<double>> block_pushes_;  ///< per block of particles: advect()'s corrections, d, in particle order (scratch)
+  static constexpr size_t kAdvectBlock = 4096;     ///< particles per block of advect() on the pool
   std::vector<double> fall_speed_;     ///< per particle: downward speed of a free fall above the surface, d / tau (0: carried by the continuum)
   long steps_since_discrete_ = 0;
   double time_of_discrete_ = 0.0;      ///< tau

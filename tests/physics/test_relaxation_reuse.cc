@@ -1,5 +1,6 @@
 // Issue 11: the relaxation's shortcuts change the cost, not the result.
-// - A relaxation on the worker pool has the serial bits.
+// - A relaxation on the worker pool has the serial bits, and a pair list built
+//   on the pool (each row on its own) the serial build's arrays.
 // - The pair list with a skin (pair_list.hh), kept across sweeps and calls
 //   until some particle has moved half the skin, relaxes exactly as a
 //   brute-force O(N^2) Jacobi sweep (to 1e-12 d), both while it is reused and
@@ -13,11 +14,14 @@
 #include <algorithm>
 #include <cmath>
 #include <random>
+#include <span>
 #include <vector>
 
 #include "model/discrete/cell_strain.hh"
 #include "model/grid.hh"
 #include "model/discrete/overlap_relaxation.hh"
+#include "model/discrete/pair_list.hh"
+#include "model/packing/packing_generator.hh"
 #include "model/worker_pool.hh"
 #include "particle_sets.hh"
 
@@ -139,6 +143,47 @@ TEST(PairListSkin, AListBuiltOnAPoolRelaxesWithTheSerialBits) {
                 pooled_relaxation.pair_list().pairs(), serial_relaxation.pair_list().pairs(), differing);
     EXPECT_EQ(pooled_relaxation.pair_list().pairs(), serial_relaxation.pair_list().pairs());
     EXPECT_EQ(differing, 0u);
+  }
+}
+
+TEST(PairListSkin, ARowByRowBuildOnAPoolGivesTheSerialArrays) {
+  // A real packing (30 x 8 d, filled to 16 d), carried a little: with 2 or more
+  // threads the list's rows are searched one by one on the pool (every pair
+  // from both sides), serially as a half list transposed into rows. start_ and
+  // neighbour_ must be the same arrays, with every particle listed and with a
+  // partial mask (an unlisted particle's row holds only its listed partners).
+  PackingRequest request;
+  request.width = 30, request.depth = 8, request.fill_height = 16, request.seed = 3;
+  Particles p = generate_packing(request);
+  jiggle(p, 0.05, 9);
+  std::vector<std::uint8_t> partial(p.size());
+  for (size_t n = 0; n < p.size(); ++n) partial[n] = (p.x[n] > 7 && p.x[n] < 15) || n % 17 == 0;
+  const double skin = 0.3;
+  for (const bool all : {true, false}) {
+    const std::span<const std::uint8_t> listed = all ? std::span<const std::uint8_t>() : partial;
+    PairList serial(request.width, request.depth, skin);
+    serial.build(p, listed);
+    const std::vector<std::uint32_t> start(serial.starts(), serial.starts() + serial.size() + 1);
+    const std::vector<std::uint32_t> neighbour(serial.neighbours(), serial.neighbours() + start.back());
+    for (int threads : {2, 3, 7}) {
+      WorkerPool pool(threads);
+      PairList pooled(request.width, request.depth, skin);
+      pooled.build(p, listed, &pool);
+      ASSERT_EQ(pooled.size(), serial.size());
+      const std::vector<std::uint32_t> pooled_start(pooled.starts(), pooled.starts() + pooled.size() + 1);
+      ASSERT_EQ(pooled_start.back(), start.back());
+      const std::vector<std::uint32_t> pooled_neighbour(pooled.neighbours(), pooled.neighbours() + start.back());
+      size_t rows_differing = 0;
+      for (size_t s = 0; s < serial.size(); ++s)
+        rows_differing += pooled_start[s + 1] != start[s + 1] ||
+                          !std::equal(neighbour.begin() + start[s], neighbour.begin() + start[s + 1],
+                                      pooled_neighbour.begin() + pooled_start[s]);
+      std::printf("%s, %d threads: %zu particles, %zu pairs, %zu rows differ from the serial build\n",
+                  all ? "all listed" : "partly listed", threads, p.size(), serial.pairs(), rows_differing);
+      EXPECT_EQ(rows_differing, 0u);
+      EXPECT_TRUE(pooled_start == start);
+      EXPECT_TRUE(pooled_neighbour == neighbour);
+    }
   }
 }
 

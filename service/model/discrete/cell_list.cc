@@ -88,4 +88,83 @@ void CellList::flag_bins(const std::vector<std::uint8_t>& slot_flag, std::vector
       }
 }
 
+size_t CellList::near_rows(size_t first, size_t end, double margin, const std::uint8_t* slot_flag,
+                           const std::uint8_t* bin_flag, std::uint32_t* lengths, std::vector<std::uint32_t>& rows,
+                           std::vector<std::uint64_t>& keys) const {
+  size_t used = 0;
+  if (first >= end) return used;
+  const double* __restrict x = sx_.data();
+  const double* __restrict y = sy_.data();
+  const double* __restrict z = sz_.data();
+  const double* __restrict r = sr_.data();
+  const double depth = depth_, half_depth = 0.5 * depth_;
+  const int dy_max = nby_ >= 3 ? 1 : 0;
+  // Slot ranges around a bin: the 3 x 3 x 3 bins as (up to) 9 runs of 3 bins
+  // along x (consecutive slots), and the flagged bins one by one.
+  struct Range {
+    std::uint32_t b0, b1;
+  };
+  Range runs[9], flagged[27];
+  const size_t n_bins = bin_start_.size() - 1;
+  // The bin holding slot `first`: the last one starting at or before it.
+  size_t home = size_t(std::upper_bound(bin_start_.begin(), bin_start_.end(), std::uint32_t(first)) - bin_start_.begin()) - 1;
+  for (; home < n_bins && bin_start_[home] < end; ++home) {
+    const std::uint32_t a0 = std::max(bin_start_[home], std::uint32_t(first));
+    const std::uint32_t a1 = std::min(bin_start_[home + 1], std::uint32_t(end));
+    if (a0 >= a1) continue;
+    const int ix = int(home % size_t(nbx_)), iy = int(home / size_t(nbx_) % size_t(nby_));
+    const int iz = int(home / (size_t(nbx_) * size_t(nby_)));
+    const int jx0 = std::max(ix - 1, 0), jx1 = std::min(ix + 1, nbx_ - 1);
+    int n_runs = 0, n_flagged = 0;
+    size_t candidates = 0, flagged_candidates = 0;
+    for (int jz = std::max(iz - 1, 0); jz <= std::min(iz + 1, nbz_ - 1); ++jz)
+      for (int dy = -dy_max; dy <= dy_max; ++dy) {
+        const int jy = iy + dy < 0 ? iy + dy + nby_ : (iy + dy >= nby_ ? iy + dy - nby_ : iy + dy);
+        const Range run{bin_start_[bin_of(jx0, jy, jz)], bin_start_[bin_of(jx1, jy, jz) + 1]};
+        if (run.b0 == run.b1) continue;
+        runs[n_runs++] = run;
+        candidates += run.b1 - run.b0;
+        if (!slot_flag) continue;
+        for (int jx = jx0; jx <= jx1; ++jx) {
+          const size_t b = bin_of(jx, jy, jz);
+          if (!bin_flag[b] || bin_start_[b] == bin_start_[b + 1]) continue;
+          flagged[n_flagged++] = {bin_start_[b], bin_start_[b + 1]};
+          flagged_candidates += bin_start_[b + 1] - bin_start_[b];
+        }
+      }
+    for (std::uint32_t a = a0; a < a1; ++a) {
+      const bool all = !slot_flag || slot_flag[a];
+      const Range* ranges = all ? runs : flagged;
+      const int n_ranges = all ? n_runs : n_flagged;
+      const size_t row0 = used, need = used + (all ? candidates : flagged_candidates);
+      if (rows.size() < need) rows.resize(std::max(need, 2 * rows.size()));
+      std::uint32_t* __restrict out = rows.data();
+      const double xa = x[a], ya = y[a], za = z[a], ra = r[a];
+      for (int q = 0; q < n_ranges; ++q)
+        for (std::uint32_t b = ranges[q].b0; b < ranges[q].b1; ++b) {
+          // for_each_near_sorted()'s arithmetic from the other side: the same
+          // bits (x_a - x_b = -(x_b - x_a) exactly), so the same pairs pass.
+          const double dx = x[b] - xa, dz = z[b] - za;
+          double dy = y[b] - ya;
+          dy += (dy < -half_depth ? depth : 0.0) - (dy > half_depth ? depth : 0.0);  // minimum image
+          const double cutoff = (ra + r[b]) + margin;
+          const double d2 = dx * dx + dy * dy + dz * dz;
+          out[used] = b;
+          used += (d2 < cutoff * cutoff) & (b != a) & (all || slot_flag[b] != 0);  // branch-free append
+        }
+      // By particle index: an insertion sort of (index, slot) keys (rows are tens long).
+      keys.resize(used - row0);
+      for (size_t k = 0; k < keys.size(); ++k) {
+        const std::uint64_t item = std::uint64_t(order_[out[row0 + k]]) << 32 | out[row0 + k];
+        size_t m = k;
+        for (; m > 0 && keys[m - 1] > item; --m) keys[m] = keys[m - 1];
+        keys[m] = item;
+      }
+      for (size_t k = 0; k < keys.size(); ++k) out[row0 + k] = std::uint32_t(keys[k]);
+      lengths[a - first] = std::uint32_t(used - row0);
+    }
+  }
+  return used;
+}
+
 }  // namespace granflow

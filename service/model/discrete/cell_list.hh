@@ -10,7 +10,8 @@
 //   |x_j - x_i| < r_i + r_j
 // exactly once, with the y separation taken as the minimum image;
 // for_each_near_sorted() every pair closer than r_i + r_j + margin (margin <=
-// the skin), for the pair list (pair_list.hh).
+// the skin), for the pair list (pair_list.hh); near_rows() the same pairs as
+// rows (each slot's partners, from its side), for a list built on threads.
 //
 // Bins in x and z are clamped at the ends (a particle slightly outside a wall
 // or far above the pile lands in the end bin), which keeps neighbours in
@@ -50,6 +51,17 @@ class CellList {
   /// With bin_flag (one per bin, flag_bins()), pairs of two unflagged bins are skipped.
   template <class F>
   void for_each_near_sorted(double margin, F&& f, const std::uint8_t* bin_flag = nullptr) const;
+
+  /// The rows of slots first .. end - 1 (any range): for each slot a, every
+  /// slot b != a closer than contact + margin (the pairs for_each_near_sorted()
+  /// finds, with the same bits), sorted by particle index, appended to `rows`
+  /// (used as a buffer: grown, never shrunk; returns the entries written) and
+  /// its length written to lengths[a - first]. With slot_flag (one per slot)
+  /// and its bin_flag (flag_bins()), an unflagged slot's row holds only flagged
+  /// slots. `keys` is scratch. Reads only: threads may search different ranges at once.
+  size_t near_rows(size_t first, size_t end, double margin, const std::uint8_t* slot_flag,
+                   const std::uint8_t* bin_flag, std::uint32_t* lengths, std::vector<std::uint32_t>& rows,
+                   std::vector<std::uint64_t>& keys) const;
 
   /// Flags the bins holding at least one slot with slot_flag set (one per slot).
   void flag_bins(const std::vector<std::uint8_t>& slot_flag, std::vector<std::uint8_t>& bin_flag) const;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 
 #include "model/verify.hh"
 
@@ -55,56 +56,76 @@ void deposit_volume_fraction(const Grid& grid, const Particles& p, std::vector<d
   phi.assign(grid.cells(), 0.0);
   const double inv_h = 1 / grid.h, inv_hy = 1 / grid.hy;
   const double inv_cell = 1 / grid.cell_volume();
-  // Deposits the particles' weights on the cell rows k_lo <= k < k_hi, every
-  // particle in index order: each cell sums its contributions in the same
-  // order however the rows are split. Banded = false: all rows, no checks.
-  const auto deposit_rows = [&]<bool banded>(int k_lo, int k_hi) {
-    for (size_t n = 0; n < p.size(); ++n) {
-      const AxisWeights az = clamped_cic(p.z[n], inv_h, grid.nz);
-      if (banded && (az.i1 < k_lo || az.i0 >= k_hi)) continue;
-      const double d = p.diameter[n];
-      const double v = kPi * d * d * d / 6.0 * inv_cell;  // V_p / V_cell
-      const AxisWeights ax = clamped_cic(p.x[n], inv_h, grid.nx);
-      const AxisWeights ay = periodic_cic(p.y[n], inv_hy, grid.ny);
-      const double wx[2] = {1 - ax.w1, ax.w1}, wy[2] = {1 - ay.w1, ay.w1}, wz[2] = {1 - az.w1, az.w1};
-      const int ix[2] = {ax.i0, ax.i1}, iy[2] = {ay.i0, ay.i1}, iz[2] = {az.i0, az.i1};
-      for (int c = 0; c < 2; ++c) {
-        if (banded && (iz[c] < k_lo || iz[c] >= k_hi)) continue;
-        for (int b = 0; b < 2; ++b) {
-          const double wzy = v * wz[c] * wy[b];
-          double* row = &phi[grid.cell(0, iy[b], iz[c])];
-          row[ix[0]] += wzy * wx[0];
-          row[ix[1]] += wzy * wx[1];
-        }
+  // Deposits particle n's weights on the cell rows k_lo <= k < k_hi (banded =
+  // false: on all rows, no checks). Taking the particles in index order, each
+  // cell sums its contributions in the same order however the rows are split.
+  const auto deposit_particle = [&]<bool banded>(size_t n, int k_lo, int k_hi) {
+    const AxisWeights az = clamped_cic(p.z[n], inv_h, grid.nz);
+    const double d = p.diameter[n];
+    const double v = kPi * d * d * d / 6.0 * inv_cell;  // V_p / V_cell
+    const AxisWeights ax = clamped_cic(p.x[n], inv_h, grid.nx);
+    const AxisWeights ay = periodic_cic(p.y[n], inv_hy, grid.ny);
+    const double wx[2] = {1 - ax.w1, ax.w1}, wy[2] = {1 - ay.w1, ay.w1}, wz[2] = {1 - az.w1, az.w1};
+    const int ix[2] = {ax.i0, ax.i1}, iy[2] = {ay.i0, ay.i1}, iz[2] = {az.i0, az.i1};
+    for (int c = 0; c < 2; ++c) {
+      if (banded && (iz[c] < k_lo || iz[c] >= k_hi)) continue;
+      for (int b = 0; b < 2; ++b) {
+        const double wzy = v * wz[c] * wy[b];
+        double* row = &phi[grid.cell(0, iy[b], iz[c])];
+        row[ix[0]] += wzy * wx[0];
+        row[ix[1]] += wzy * wx[1];
       }
     }
   };
+  const size_t n_particles = p.size();
   const int parts = pool ? pool->threads() : 1;
   if (parts == 1) {
-    deposit_rows.template operator()<false>(0, grid.nz);
+    for (size_t n = 0; n < n_particles; ++n) deposit_particle.template operator()<false>(n, 0, grid.nz);
     return;
   }
-  // One band of rows per thread, holding about equal numbers of particles.
+  // One band of rows per thread, holding about equal numbers of particles; a
+  // particle reaches the rows lowest[n] and lowest[n] + 1.
+  std::vector<int> lowest(n_particles);
   std::vector<size_t> per_row(size_t(grid.nz), 0);
-  for (size_t n = 0; n < p.size(); ++n) ++per_row[size_t(clamped_cic(p.z[n], inv_h, grid.nz).i0)];
+  for (size_t n = 0; n < n_particles; ++n) {
+    lowest[n] = clamped_cic(p.z[n], inv_h, grid.nz).i0;
+    ++per_row[size_t(lowest[n])];
+  }
   std::vector<int> band_start(size_t(parts) + 1, grid.nz);
   band_start[0] = 0;
   size_t seen = 0;
   int band = 1;
   for (int k = 0; k < grid.nz && band < parts; ++k) {
     seen += per_row[size_t(k)];
-    while (band < parts && seen * size_t(parts) >= size_t(band) * p.size()) band_start[size_t(band++)] = k + 1;
+    while (band < parts && seen * size_t(parts) >= size_t(band) * n_particles) band_start[size_t(band++)] = k + 1;
   }
-  pool->for_blocks(size_t(parts), [&](size_t t) { deposit_rows.template operator()<true>(band_start[t], band_start[t + 1]); });
+  // Each band visits its own particles only, picked in index order by a
+  // branch-free compaction (the particles are not stored by height).
+  std::vector<std::vector<std::uint32_t>> visits(static_cast<size_t>(parts));
+  pool->for_blocks(size_t(parts), [&](size_t t) {
+    const int k_lo = band_start[t], k_hi = band_start[t + 1];
+    if (k_lo >= k_hi) return;
+    std::vector<std::uint32_t>& mine = visits[t];
+    mine.resize(n_particles);
+    // lowest in [k_lo - 1, k_hi - 1], as one unsigned comparison.
+    const unsigned span = unsigned(k_hi - k_lo + 1);
+    size_t count = 0;
+    for (size_t n = 0; n < n_particles; ++n) {
+      mine[count] = std::uint32_t(n);
+      count += unsigned(lowest[n] - (k_lo - 1)) < span;
+    }
+    for (size_t q = 0; q < count; ++q) deposit_particle.template operator()<true>(mine[q], k_lo, k_hi);
+  });
 }
 
 void interpolate_nodes(const Grid& grid, const std::vector<double>& node_values, const Particles& p,
-                       ParticleVectors& out) {
+                       ParticleVectors& out, WorkerPool* pool) {
   VERIFY(node_values.size() == 3 * grid.nodes(), "node field needs 3 values per node");
   out.resize(p.size());
   const double inv_h = 1 / grid.h, inv_hy = 1 / grid.hy;
   const double* f = node_values.data();
-  for (size_t n = 0; n < p.size(); ++n) {
+  for_ranges(pool, p.size(), 4096, [&](size_t first, size_t end) {
+  for (size_t n = first; n < end; ++n) {
     const AxisWeights ax = clamped_nodes(p.x[n], inv_h, grid.nx);
     const AxisWeights az = clamped_nodes(p.z[n], inv_h, grid.nz);
     // Periodic in y: nodes j hy, node ny is node 0.
@@ -126,6 +147,7 @@ void interpolate_nodes(const Grid& grid, const std::vector<double>& node_values,
       }
     out.x[n] = sx, out.y[n] = sy, out.z[n] = sz;
   }
+  });
 }
 
 double interpolate_cells(const Grid& grid, const std::vector<double>& cell_values, double x, double y, double z) {

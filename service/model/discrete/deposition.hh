@@ -52,9 +52,10 @@ struct ParticleVectors {
 /// Trilinear interpolation of the node field `node_values` (3 per node, size
 /// 3 grid.nodes()) at every particle centre, into out (resized to p.size()).
 /// Used to advect particles by the continuum displacement accumulated at the
-/// nodes over a discrete interval (sum of u dt, d).
+/// nodes over a discrete interval (sum of u dt, d). On `pool` (null: the
+/// calling thread) by blocks of particles, each its own output.
 void interpolate_nodes(const Grid& grid, const std::vector<double>& node_values, const Particles& p,
-                       ParticleVectors& out);
+                       ParticleVectors& out, WorkerPool* pool = nullptr);
 
 /// The cell field `cell_values` (size grid.cells()) at the point (x, y, z), d:
 /// e.g. the level set's height above the free surface at a particle centre.

@@ -18,6 +18,15 @@ void PairList::build(const Particles& p, std::span<const std::uint8_t> listed, W
   listed_.resize(n);
   for (size_t s = 0; s < n; ++s) listed_[s] = all_listed_ ? 1 : (listed[cells_.index(s)] != 0);
   if (!all_listed_) cells_.flag_bins(listed_, bin_flag_);
+  if (pool && pool->threads() > 1) build_rows_on(*pool);
+  else build_rows_from_half_list();
+  ref_id_.resize(n);
+  for (size_t s = 0; s < n; ++s) ref_id_[s] = p.id[cells_.index(s)];
+  ++builds_;
+}
+
+void PairList::build_rows_from_half_list() {
+  const size_t n = cells_.size();
   half_i_.clear(), half_j_.clear();
   const std::uint8_t* keep = listed_.data();
   cells_.for_each_near_sorted(
@@ -45,9 +54,28 @@ void PairList::build(const Particles& p, std::span<const std::uint8_t> listed, W
     const std::uint32_t s = std::uint32_t(cells_.slot(i));
     for (std::uint32_t k = start_[s]; k < start_[s + 1]; ++k) neighbour_[cursor_[unsorted_[k]]++] = s;
   }
-  ref_id_.resize(n);
-  for (size_t s = 0; s < n; ++s) ref_id_[s] = p.id[cells_.index(s)];
-  ++builds_;
+}
+
+void PairList::build_rows_on(WorkerPool& pool) {
+  // Each block of slots finds its rows into its own buffer, the row lengths
+  // into start_; after the prefix sum the buffers are copied in block order.
+  const size_t n = cells_.size(), blocks = (n + kBlockSlots - 1) / kBlockSlots;
+  block_rows_.resize(blocks), block_entries_.resize(blocks), block_keys_.resize(blocks);
+  start_.resize(n + 1);
+  start_[0] = 0;
+  const std::uint8_t* slot_flag = all_listed_ ? nullptr : listed_.data();
+  const std::uint8_t* bin_flag = all_listed_ ? nullptr : bin_flag_.data();
+  for_ranges(&pool, n, kBlockSlots, [&](size_t first, size_t end) {
+    const size_t b = first / kBlockSlots;
+    block_entries_[b] =
+        cells_.near_rows(first, end, skin_, slot_flag, bin_flag, &start_[first + 1], block_rows_[b], block_keys_[b]);
+  });
+  for (size_t s = 0; s < n; ++s) start_[s + 1] += start_[s];
+  neighbour_.resize(start_[n]);
+  for_ranges(&pool, n, kBlockSlots, [&](size_t first, size_t) {
+    const size_t b = first / kBlockSlots;
+    std::copy_n(block_rows_[b].begin(), block_entries_[b], neighbour_.begin() + start_[first]);
+  });
 }
 
 bool PairList::matches(const Particles& p, std::span<const std::uint8_t> listed) const {

@@ -43,8 +43,11 @@ class PairList {
 
   /// Lists the pairs of p within contact distance + skin of which at least one
   /// particle is listed (listed: empty = all, else one flag per particle); p's
-  /// positions become the reference. The cell list's copies run on `pool`
-  /// (null: the calling thread); the pair search and the transposition are serial.
+  /// positions become the reference. On one thread (pool null or of one
+  /// thread) the pairs are found once each (a half list) and transposed into
+  /// the rows; on more, each row is found on its own (CellList::near_rows(),
+  /// every pair of two listed particles tested from both sides) by blocks of
+  /// slots on the pool. Both give the same start_ and neighbour_ arrays.
   void build(const Particles& p, std::span<const std::uint8_t> listed = {}, WorkerPool* pool = nullptr);
 
   /// The list was built for these particles (same count, same id in every
@@ -75,12 +78,19 @@ class PairList {
   std::vector<std::uint32_t> half_i_, half_j_;  ///< scratch of build(): the pairs once
   std::vector<std::uint32_t> cursor_;           ///< scratch of build(): next free entry per row
   std::vector<std::uint32_t> unsorted_;         ///< scratch of build(): the rows before sorting
+  std::vector<std::vector<std::uint32_t>> block_rows_;  ///< scratch of a pooled build(): rows per block of slots
+  std::vector<size_t> block_entries_;                    ///< scratch of a pooled build(): entries per block
+  std::vector<std::vector<std::uint64_t>> block_keys_;  ///< scratch of a pooled build(): sort keys per block
   std::vector<std::int64_t> ref_id_;      ///< id per slot at the build
   std::vector<std::uint8_t> listed_;      ///< per slot: its pairs are listed
   std::vector<std::uint8_t> bin_flag_;    ///< scratch of build(): bins holding a listed slot
   mutable std::vector<double> block_worst_;  ///< scratch of moved_beyond_half_skin(): per block of slots, d^2
   static constexpr size_t kBlockSlots = 512;
   bool all_listed_ = false;               ///< the last build listed every particle
+
+  /// build()'s two ways to the rows (start_, neighbour_) from the built cell list.
+  void build_rows_from_half_list();
+  void build_rows_on(WorkerPool& pool);
   long builds_ = 0;
 };
 
