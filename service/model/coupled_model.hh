@@ -134,7 +134,7 @@ class CoupledModel {
   std::vector<std::uint8_t> carried_;  ///< per particle: moved by the continuum at this discrete step (scratch)
   std::vector<size_t> falling_;        ///< particles above the material at this discrete step (scratch)
   std::vector<std::vector<double>> block_pushes_;  ///< per block of particles: advect()'s corrections, d, in particle order (scratch)
-  static constexpr size_t kAdvectBlock = 4096;     ///< particles per block of advect() on the pool
+  static constexpr size_t kAdvectBlock = 512;      ///< particles per block of advect() on the pool
   std::vector<double> fall_speed_;     ///< per particle: downward speed of a free fall above the surface, d / tau (0: carried by the continuum)
   long steps_since_discrete_ = 0;
   double time_of_discrete_ = 0.0;      ///< tau

@@ -124,29 +124,29 @@ void interpolate_nodes(const Grid& grid, const std::vector<double>& node_values,
   out.resize(p.size());
   const double inv_h = 1 / grid.h, inv_hy = 1 / grid.hy;
   const double* f = node_values.data();
-  for_ranges(pool, p.size(), 4096, [&](size_t first, size_t end) {
-  for (size_t n = first; n < end; ++n) {
-    const AxisWeights ax = clamped_nodes(p.x[n], inv_h, grid.nx);
-    const AxisWeights az = clamped_nodes(p.z[n], inv_h, grid.nz);
-    // Periodic in y: nodes j hy, node ny is node 0.
-    const double v = p.y[n] * inv_hy;
-    const double fl = std::floor(v);
-    const double wy1 = v - fl;
-    const int j0 = grid.wrap_y(int(fl)), j1 = grid.wrap_y(int(fl) + 1);
-    const double wx[2] = {1 - ax.w1, ax.w1}, wy[2] = {1 - wy1, wy1}, wz[2] = {1 - az.w1, az.w1};
-    const int jy[2] = {j0, j1}, kz[2] = {az.i0, az.i1};
-    double sx = 0, sy = 0, sz = 0;
-    for (int c = 0; c < 2; ++c)
-      for (int b = 0; b < 2; ++b) {
-        const double wzy = wz[c] * wy[b];
-        const double* node0 = f + 3 * grid.node(ax.i0, jy[b], kz[c]);  // node (i0, j, k); i0 + 1 follows it
-        const double w0 = wzy * wx[0], w1 = wzy * wx[1];
-        sx += w0 * node0[0] + w1 * node0[3];
-        sy += w0 * node0[1] + w1 * node0[4];
-        sz += w0 * node0[2] + w1 * node0[5];
-      }
-    out.x[n] = sx, out.y[n] = sy, out.z[n] = sz;
-  }
+  for_ranges(pool, p.size(), 512, [&](size_t first, size_t end) {
+    for (size_t n = first; n < end; ++n) {
+      const AxisWeights ax = clamped_nodes(p.x[n], inv_h, grid.nx);
+      const AxisWeights az = clamped_nodes(p.z[n], inv_h, grid.nz);
+      // Periodic in y: nodes j hy, node ny is node 0.
+      const double v = p.y[n] * inv_hy;
+      const double fl = std::floor(v);
+      const double wy1 = v - fl;
+      const int j0 = grid.wrap_y(int(fl)), j1 = grid.wrap_y(int(fl) + 1);
+      const double wx[2] = {1 - ax.w1, ax.w1}, wy[2] = {1 - wy1, wy1}, wz[2] = {1 - az.w1, az.w1};
+      const int jy[2] = {j0, j1}, kz[2] = {az.i0, az.i1};
+      double sx = 0, sy = 0, sz = 0;
+      for (int c = 0; c < 2; ++c)
+        for (int b = 0; b < 2; ++b) {
+          const double wzy = wz[c] * wy[b];
+          const double* node0 = f + 3 * grid.node(ax.i0, jy[b], kz[c]);  // node (i0, j, k); i0 + 1 follows it
+          const double w0 = wzy * wx[0], w1 = wzy * wx[1];
+          sx += w0 * node0[0] + w1 * node0[3];
+          sy += w0 * node0[1] + w1 * node0[4];
+          sz += w0 * node0[2] + w1 * node0[5];
+        }
+      out.x[n] = sx, out.y[n] = sy, out.z[n] = sz;
+    }
   });
 }
 
