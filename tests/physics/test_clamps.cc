@@ -7,12 +7,15 @@
 //  - A feedback that deposits more solid than phi_max holds is counted, with
 //    the volume removed.
 //  - Particles carried through a side wall by the continuum are counted as
-//    stopped at it, with the size of the correction.
+//    stopped at it, with the size of the correction; on the worker pool with
+//    the same bits.
 //  - An ordinary coupled drainage moves (almost) nothing: the bounds stated
 //    below hold.
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
+#include <utility>
 
 #include "model/coupled_model.hh"
 #include "model/packing/packing_generator.hh"
@@ -100,6 +103,34 @@ TEST(Clamps, ParticlesCarriedThroughAWallAreCounted) {
   EXPECT_GT(t.pushed_inside, 0);
   EXPECT_GT(t.largest_push, 0.0);
   EXPECT_GE(t.total_push, t.largest_push);
+}
+
+TEST(Clamps, TheWallCorrectionsAreCountedWithTheSameBitsOnAPool) {
+  // Issue 11: the advection runs on the worker pool by blocks of particles;
+  // the corrections are counted in particle order, so the tally (a sum of
+  // ~90 corrections from every block) and the particles have the same bits for any
+  // thread count.
+  const Scene s = small_silo(false);
+  const Particles packing = generate_packing(packing_request(s));
+  const auto carried_to_the_wall = [&](int threads) {
+    CoupledModel model(s, packing);
+    model.set_threads(threads);
+    for (size_t n = 0; n < model.continuum().grid().nodes(); ++n) model.continuum().state().velocity[3 * n] = -10.0;
+    while (model.discrete_steps() == 0) model.step();
+    return std::make_pair(model.clamps().particles, model.particles());
+  };
+  const auto [serial, serial_particles] = carried_to_the_wall(1);
+  ASSERT_GT(serial.pushed_inside, 50);
+  for (int threads : {2, 3}) {
+    const auto [pooled, pooled_particles] = carried_to_the_wall(threads);
+    std::printf("%d threads: %ld corrections, total %.17g d (1 thread: %ld, %.17g d)\n", threads, pooled.pushed_inside,
+                pooled.total_push, serial.pushed_inside, serial.total_push);
+    EXPECT_EQ(pooled.pushed_inside, serial.pushed_inside);
+    EXPECT_EQ(std::memcmp(&pooled.total_push, &serial.total_push, sizeof(double)), 0);
+    EXPECT_EQ(std::memcmp(&pooled.largest_push, &serial.largest_push, sizeof(double)), 0);
+    EXPECT_TRUE(pooled_particles.x == serial_particles.x && pooled_particles.y == serial_particles.y &&
+                pooled_particles.z == serial_particles.z);
+  }
 }
 
 TEST(Clamps, OrdinaryDrainageStaysWithinTheStatedBounds) {
