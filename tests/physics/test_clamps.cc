@@ -108,7 +108,7 @@ TEST(Clamps, ParticlesCarriedThroughAWallAreCounted) {
 TEST(Clamps, TheWallCorrectionsAreCountedWithTheSameBitsOnAPool) {
   // Issue 11: the advection runs on the worker pool by blocks of particles;
   // the corrections are counted in particle order, so the tally (a sum of
-  // ~90 corrections from every block) and the particles have the same bits for any
+  // ~380 corrections in 4 discrete steps) and the particles have the same bits for any
   // thread count.
   const Scene s = small_silo(false);
   const Particles packing = generate_packing(packing_request(s));
@@ -116,11 +116,11 @@ TEST(Clamps, TheWallCorrectionsAreCountedWithTheSameBitsOnAPool) {
     CoupledModel model(s, packing);
     model.set_threads(threads);
     for (size_t n = 0; n < model.continuum().grid().nodes(); ++n) model.continuum().state().velocity[3 * n] = -10.0;
-    while (model.discrete_steps() == 0) model.step();
+    while (model.discrete_steps() < 4) model.step();
     return std::make_pair(model.clamps().particles, model.particles());
   };
   const auto [serial, serial_particles] = carried_to_the_wall(1);
-  ASSERT_GT(serial.pushed_inside, 50);
+  ASSERT_GT(serial.pushed_inside, 200);
   for (int threads : {2, 3}) {
     const auto [pooled, pooled_particles] = carried_to_the_wall(threads);
     std::printf("%d threads: %ld corrections, total %.17g d (1 thread: %ld, %.17g d)\n", threads, pooled.pushed_inside,
