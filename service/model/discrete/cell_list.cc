@@ -99,11 +99,36 @@ size_t CellList::near_rows(size_t first, size_t end, double margin, const std::u
   const double* __restrict r = sr_.data();
   const double depth = depth_, half_depth = 0.5 * depth_;
   const int dy_max = nby_ >= 3 ? 1 : 0;
-  // Slot ranges around a bin: the 3 x 3 x 3 bins as (up to) 9 runs of 3 bins
-  // along x (consecutive slots), and the flagged bins one by one.
+  // A range of slots to test, and whether its y separations can need the
+  // minimum image: across the seam, or with fewer than 5 bins across the depth.
+  // Elsewhere |dy| < 2 bin edges <= 0.4 depth, where for_each_near_sorted()'s
+  // image adds 0.0 (the same bits without it).
   struct Range {
     std::uint32_t b0, b1;
+    bool image;
   };
+  // Appends to out the slots of q closer to a than contact + margin (with
+  // kFlaggedOnly: flagged ones only); for_each_near_sorted()'s arithmetic from
+  // the other side, the same bits (x_a - x_b = -(x_b - x_a) exactly), so the
+  // same pairs pass. Branch-free.
+  const auto append = [&]<bool kImage, bool kFlaggedOnly>(std::uint32_t a, const Range& q, std::uint32_t* __restrict out,
+                                                          size_t count) {
+    const double xa = x[a], ya = y[a], za = z[a], ra = r[a];
+    for (std::uint32_t b = q.b0; b < q.b1; ++b) {
+      const double dx = x[b] - xa, dz = z[b] - za;
+      double dy = y[b] - ya;
+      if constexpr (kImage) dy += (dy < -half_depth ? depth : 0.0) - (dy > half_depth ? depth : 0.0);
+      const double cutoff = (ra + r[b]) + margin;
+      const double d2 = dx * dx + dy * dy + dz * dz;
+      bool keep = (d2 < cutoff * cutoff) & (b != a);
+      if constexpr (kFlaggedOnly) keep &= slot_flag[b] != 0;
+      out[count] = b;
+      count += keep;
+    }
+    return count;
+  };
+  // The 3 x 3 x 3 bins around a bin: (up to) 9 runs of 3 bins along x
+  // (consecutive slots), and, for an unflagged slot, the flagged bins one by one.
   Range runs[9], flagged[27];
   const size_t n_bins = bin_start_.size() - 1;
   // The bin holding slot `first`: the last one starting at or before it.
@@ -115,43 +140,42 @@ size_t CellList::near_rows(size_t first, size_t end, double margin, const std::u
     const int ix = int(home % size_t(nbx_)), iy = int(home / size_t(nbx_) % size_t(nby_));
     const int iz = int(home / (size_t(nbx_) * size_t(nby_)));
     const int jx0 = std::max(ix - 1, 0), jx1 = std::min(ix + 1, nbx_ - 1);
-    int n_runs = 0, n_flagged = 0;
+    int n_runs = 0, n_flagged = -1;  // -1: the flagged bins not collected yet
     size_t candidates = 0, flagged_candidates = 0;
     for (int jz = std::max(iz - 1, 0); jz <= std::min(iz + 1, nbz_ - 1); ++jz)
       for (int dy = -dy_max; dy <= dy_max; ++dy) {
+        const bool seam = iy + dy < 0 || iy + dy >= nby_;
         const int jy = iy + dy < 0 ? iy + dy + nby_ : (iy + dy >= nby_ ? iy + dy - nby_ : iy + dy);
-        const Range run{bin_start_[bin_of(jx0, jy, jz)], bin_start_[bin_of(jx1, jy, jz) + 1]};
+        const Range run{bin_start_[bin_of(jx0, jy, jz)], bin_start_[bin_of(jx1, jy, jz) + 1], seam || nby_ < 5};
         if (run.b0 == run.b1) continue;
         runs[n_runs++] = run;
         candidates += run.b1 - run.b0;
-        if (!slot_flag) continue;
-        for (int jx = jx0; jx <= jx1; ++jx) {
-          const size_t b = bin_of(jx, jy, jz);
-          if (!bin_flag[b] || bin_start_[b] == bin_start_[b + 1]) continue;
-          flagged[n_flagged++] = {bin_start_[b], bin_start_[b + 1]};
-          flagged_candidates += bin_start_[b + 1] - bin_start_[b];
-        }
       }
     for (std::uint32_t a = a0; a < a1; ++a) {
       const bool all = !slot_flag || slot_flag[a];
-      const Range* ranges = all ? runs : flagged;
-      const int n_ranges = all ? n_runs : n_flagged;
+      if (!all && n_flagged < 0) {
+        n_flagged = 0;
+        for (int q = 0; q < n_runs; ++q) {
+          // The run's bins: those of the row (jy, jz) of its first slot.
+          const size_t first_bin = size_t(std::upper_bound(bin_start_.begin(), bin_start_.end(), runs[q].b0) - bin_start_.begin()) - 1;
+          for (size_t bin = first_bin; bin < n_bins && bin_start_[bin] < runs[q].b1; ++bin) {
+            if (!bin_flag[bin] || bin_start_[bin] == bin_start_[bin + 1]) continue;
+            flagged[n_flagged++] = {bin_start_[bin], bin_start_[bin + 1], runs[q].image};
+            flagged_candidates += bin_start_[bin + 1] - bin_start_[bin];
+          }
+        }
+      }
       const size_t row0 = used, need = used + (all ? candidates : flagged_candidates);
       if (rows.size() < need) rows.resize(std::max(need, 2 * rows.size()));
       std::uint32_t* __restrict out = rows.data();
-      const double xa = x[a], ya = y[a], za = z[a], ra = r[a];
-      for (int q = 0; q < n_ranges; ++q)
-        for (std::uint32_t b = ranges[q].b0; b < ranges[q].b1; ++b) {
-          // for_each_near_sorted()'s arithmetic from the other side: the same
-          // bits (x_a - x_b = -(x_b - x_a) exactly), so the same pairs pass.
-          const double dx = x[b] - xa, dz = z[b] - za;
-          double dy = y[b] - ya;
-          dy += (dy < -half_depth ? depth : 0.0) - (dy > half_depth ? depth : 0.0);  // minimum image
-          const double cutoff = (ra + r[b]) + margin;
-          const double d2 = dx * dx + dy * dy + dz * dz;
-          out[used] = b;
-          used += (d2 < cutoff * cutoff) & (b != a) & (all || slot_flag[b] != 0);  // branch-free append
-        }
+      if (all)
+        for (int q = 0; q < n_runs; ++q)
+          used = runs[q].image ? append.template operator()<true, false>(a, runs[q], out, used)
+                               : append.template operator()<false, false>(a, runs[q], out, used);
+      else
+        for (int q = 0; q < n_flagged; ++q)
+          used = flagged[q].image ? append.template operator()<true, true>(a, flagged[q], out, used)
+                                  : append.template operator()<false, true>(a, flagged[q], out, used);
       // By particle index: an insertion sort of (index, slot) keys (rows are tens long).
       keys.resize(used - row0);
       for (size_t k = 0; k < keys.size(); ++k) {
@@ -166,5 +190,4 @@ size_t CellList::near_rows(size_t first, size_t end, double margin, const std::u
   }
   return used;
 }
-
 }  // namespace granflow
