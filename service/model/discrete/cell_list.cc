@@ -106,6 +106,7 @@ size_t CellList::near_rows(size_t first, size_t end, double margin, const std::u
   struct Range {
     std::uint32_t b0, b1;
     bool image;
+    std::uint32_t first_bin = 0;  ///< of a run: its first bin
   };
   // Appends to out the slots of q closer to a than contact + margin (with
   // kFlaggedOnly: flagged ones only); for_each_near_sorted()'s arithmetic from
@@ -146,7 +147,8 @@ size_t CellList::near_rows(size_t first, size_t end, double margin, const std::u
       for (int dy = -dy_max; dy <= dy_max; ++dy) {
         const bool seam = iy + dy < 0 || iy + dy >= nby_;
         const int jy = iy + dy < 0 ? iy + dy + nby_ : (iy + dy >= nby_ ? iy + dy - nby_ : iy + dy);
-        const Range run{bin_start_[bin_of(jx0, jy, jz)], bin_start_[bin_of(jx1, jy, jz) + 1], seam || nby_ < 5};
+        const std::uint32_t first_bin = std::uint32_t(bin_of(jx0, jy, jz));
+        const Range run{bin_start_[first_bin], bin_start_[bin_of(jx1, jy, jz) + 1], seam || nby_ < 5, first_bin};
         if (run.b0 == run.b1) continue;
         runs[n_runs++] = run;
         candidates += run.b1 - run.b0;
@@ -155,15 +157,12 @@ size_t CellList::near_rows(size_t first, size_t end, double margin, const std::u
       const bool all = !slot_flag || slot_flag[a];
       if (!all && n_flagged < 0) {
         n_flagged = 0;
-        for (int q = 0; q < n_runs; ++q) {
-          // The run's bins: those of the row (jy, jz) of its first slot.
-          const size_t first_bin = size_t(std::upper_bound(bin_start_.begin(), bin_start_.end(), runs[q].b0) - bin_start_.begin()) - 1;
-          for (size_t bin = first_bin; bin < n_bins && bin_start_[bin] < runs[q].b1; ++bin) {
+        for (int q = 0; q < n_runs; ++q)
+          for (size_t bin = runs[q].first_bin; bin <= runs[q].first_bin + size_t(jx1 - jx0); ++bin) {
             if (!bin_flag[bin] || bin_start_[bin] == bin_start_[bin + 1]) continue;
             flagged[n_flagged++] = {bin_start_[bin], bin_start_[bin + 1], runs[q].image};
             flagged_candidates += bin_start_[bin + 1] - bin_start_[bin];
           }
-        }
       }
       const size_t row0 = used, need = used + (all ? candidates : flagged_candidates);
       if (rows.size() < need) rows.resize(std::max(need, 2 * rows.size()));
