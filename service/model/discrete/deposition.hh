@@ -38,8 +38,9 @@ namespace granflow {
 
 /// Solid volume fraction per cell (deposited particle volume / cell volume),
 /// resized to grid.cells() and indexed by Grid::cell(). On `pool` (null: the
-/// calling thread) by bands of cell rows; every cell adds its particles in
-/// index order, so the bits do not depend on the thread count.
+/// calling thread) by bands of cell rows, each visiting only the particles
+/// that reach its rows; every cell adds its particles in index order, so the
+/// bits do not depend on the thread count.
 void deposit_volume_fraction(const Grid& grid, const Particles& p, std::vector<double>& phi,
                              WorkerPool* pool = nullptr);
 
