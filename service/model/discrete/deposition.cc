@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 
 #include "model/verify.hh"
 
@@ -101,6 +102,7 @@ void deposit_volume_fraction(const Grid& grid, const Particles& p, std::vector<d
   }
   // Each band visits its own particles only, picked in index order by a
   // branch-free compaction (the particles are not stored by height).
+  VERIFY(n_particles < std::numeric_limits<std::uint32_t>::max(), "too many particles for 32-bit indices");
   std::vector<std::vector<std::uint32_t>> visits(static_cast<size_t>(parts));
   pool->for_blocks(size_t(parts), [&](size_t t) {
     const int k_lo = band_start[t], k_hi = band_start[t + 1];
