@@ -30,6 +30,7 @@ Python 3 standard library only. Example (from the repository root):
     scripts/calibrate.py --evaluate          # the cost at the current defaults
     scripts/calibrate.py --start yield.mu_0=0.4 --only yield.mu_0,walls.mu
     scripts/calibrate.py --set material.rheology=nonlocal --only nonlocal.a,nonlocal.b,yield.mu_0
+    scripts/calibrate.py --set dilatancy.enabled=true --only dilatancy.k,dilatancy.phi_c,dilatancy.a_phi
 """
 import argparse
 import json
@@ -52,16 +53,23 @@ PARAMETERS = {
     "material.bulk_modulus": (500.0, 8000.0, math.log(2.0), True),
     "material.shear_modulus": (250.0, 4000.0, math.log(2.0), True),
     "walls.mu": (0.05, 1.0, 0.1, False),
-    # Beverloo's k sets the free-fall arch (docs/model.md); bounded to the range
-    # reported for spheres, and checked at other widths against LAMMPS.
-    "orifice.beverloo_k": (1.0, 2.0, 0.2, False),
+    # Beverloo's k sets the free-fall arch (docs/model.md); 1.0 .. 2.0 is the range
+    # reported for spheres, checked at other widths against LAMMPS. The bound goes
+    # to 0.5 so a fit with dilatancy (a looser exit under the same speed cap) can
+    # show where it wants k; below 1.0 the result is flagged (docs/calibration.md).
+    "orifice.beverloo_k": (0.5, 2.0, 0.2, False),
     # The nonlocal rheology (material.rheology = "nonlocal", docs/model.md):
     # fitted only when named with --only (they do nothing with the local one).
     "nonlocal.a": (0.05, 3.0, math.log(2.0), True),
     "nonlocal.b": (0.05, 5.0, math.log(2.0), True),
     "nonlocal.xi_max": (1.0, 40.0, math.log(2.0), True),
+    # Dilatancy (dilatancy.enabled = true, docs/model.md): fitted only when named
+    # with --only (they do nothing while it is off).
+    "dilatancy.k": (0.0, 16.0, 1.0, False),
+    "dilatancy.phi_c": (0.54, 0.64, 0.01, False),
+    "dilatancy.a_phi": (0.0, 1.0, 0.05, False),
 }
-NONLOCAL_ONLY = {"nonlocal.a", "nonlocal.b", "nonlocal.xi_max"}
+NAMED_ONLY = {"nonlocal.a", "nonlocal.b", "nonlocal.xi_max", "dilatancy.k", "dilatancy.phi_c", "dilatancy.a_phi"}
 TIED = {"walls.mu": ["walls.base_mu"]}
 TARGETS = {"velocity": 0.20, "discharge": 0.10, "phi": 0.02, "stress": 0.20}
 
@@ -246,7 +254,7 @@ def main():
     missing = [k for k in PARAMETERS if k not in start]
     if missing:
         sys.exit(f"no start value for {', '.join(missing)} (docs/scene.md not found?)")
-    keys = [k for k in (a.only.split(",") if a.only else [k for k in PARAMETERS if k not in NONLOCAL_ONLY]) if k]
+    keys = [k for k in (a.only.split(",") if a.only else [k for k in PARAMETERS if k not in NAMED_ONLY]) if k]
     for k in keys:
         if k not in PARAMETERS:
             sys.exit(f"--only: {k} is not a fitted key")

@@ -72,6 +72,17 @@ struct NonlocalParams {
   int max_iterations = 200;    ///< conjugate-gradient iterations per step at most
 };
 
+/// Dilatancy (model/continuum/dilatancy.hh): sheared material changes volume
+/// at beta gamma_dot_p, beta = k (phi - phi_eq(I)), phi_eq = phi_c - a_phi I,
+/// toward the packing of steady flow at its inertial number; the critical
+/// friction is mu_y(phi_c) ([yield]). Used with either rheology.
+struct DilatancyParams {
+  bool enabled = false;  ///< plastic volume change on (false: isochoric plastic flow)
+  double k = 4.0;        ///< K_dil: beta = K_dil (phi - phi_eq); 4 = yield.beta (Taylor: mu - mu_c = beta at I -> 0)
+  double phi_c = 0.60;   ///< critical packing fraction, phi_eq at I -> 0
+  double a_phi = 0.2;    ///< phi_eq = phi_c - a_phi I (below b / yield.beta for steady mu(I) to rise with I)
+};
+
 /// Slot orifice in the base, across the whole depth.
 struct OrificeParams {
   double center = 75.0;  ///< x of the slot centre, d
@@ -144,6 +155,7 @@ struct Scene {
   MaterialParams material;
   YieldParams yield;
   NonlocalParams nonlocal;
+  DilatancyParams dilatancy;
   OrificeParams orifice;
   PushParams push;
   WallParams walls;

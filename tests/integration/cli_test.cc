@@ -97,7 +97,8 @@ INSTANTIATE_TEST_SUITE_P(
 TEST(Cli, BadSetExits78) {
   for (const char* set : {"grid.h=-1", "nosuch.key=1", "grid.h=abc", "orifice.width=200",
                           "discrete.max_strain_overlap=-0.1", "discrete.relax_strain_overlap=2",
-                          "material.rheology=viscous", "nonlocal.xi_max=0"}) {
+                          "material.rheology=viscous", "nonlocal.xi_max=0", "dilatancy.a_phi=-1",
+                          "dilatancy.enabled=maybe"}) {
     const auto r = granflow({"run", kColumn, "--duration", "0.1", "--set", set});
     EXPECT_EQ(r.exit_code, 78) << set << "\n" << r.err;
     const std::string key = std::string(set).substr(0, std::string(set).find('='));

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "model/continuum/dilatancy.hh"
 #include "model/continuum/discrete_operators.hh"
 #include "model/errors.hh"
 #include "model/verify.hh"
@@ -65,6 +66,7 @@ ContinuumSolver::ContinuumSolver(const Scene& scene)
   if (scene.material.rheology != "local" && scene.material.rheology != "nonlocal")
     throw ConfigError("material.rheology = \"" + scene.material.rheology + "\": must be \"local\" or \"nonlocal\"");
   nonlocal_ = scene.material.rheology == "nonlocal";
+  dilatancy_ = scene.dilatancy.enabled;
   // The CFL step is at most cfl h / c_p: above the damped scheme's limit an
   // elastic region (a pile at rest) grows its fastest mode, which plastic
   // yield can cap and hide (docs/stability.md: the measured limits).
@@ -416,6 +418,17 @@ void ContinuumSolver::plastic_update() {
       const double p = pressure(sigma), fluidity = std::max(state_.fluidity[c], 0.0);
       sigma = (sigma + p * identity) * (p / (p + moduli_.shear * dt * fluidity)) - p * identity;
     }
+    if (dilatancy_ && pressure(sigma) > 0.0) {
+      // Plastic volume change beta gamma_dot_p (dilatancy.hh), gamma_dot_p from the
+      // shear part just done (g mu under the nonlocal rheology): p = p_tr + K dt beta gamma_dot_p.
+      const double p = pressure(sigma);
+      const double plastic_rate = std::max(shear_stress(trial_[c]) - shear_stress(sigma), 0.0) / (moduli_.shear * dt);
+      const double dilated = dilated_pressure(scene_.dilatancy, p, state_.phi[c], plastic_rate, moduli_.bulk, dt);
+      if (dilated > 0.0)
+        sigma += (p - dilated) * identity;
+      else
+        sigma.setZero();  // compacted to no contact: no tension
+    }
     store_stress(state_.stress, c, sigma);
     store_stress(state_.viscous_stress, c, (damping_time / dt) * (sigma - rotated_[c]));
   }
@@ -595,6 +608,7 @@ EquilibriumReport ContinuumSolver::relax_to_equilibrium() {
   const double speed = state_.push_speed;
   state_.orifice_open = false;
   state_.push_speed = 0.0;
+  dilatancy_ = false;
   update_time_step(false);  // the pseudo-time of the relaxation always takes the safe step
   // Damping of the slowest mode (vertical P mode of the fill, or lateral shear
   // across the width), about critical: velocity *= 1 - 2 omega_min dt per step.
@@ -619,6 +633,7 @@ EquilibriumReport ContinuumSolver::relax_to_equilibrium() {
   std::fill(state_.velocity.begin(), state_.velocity.end(), 0.0);
   state_.orifice_open = was_open;
   state_.push_speed = speed;
+  dilatancy_ = scene_.dilatancy.enabled;
   update_time_step(false);
   if (!report.converged) {
     std::ostringstream s;

@@ -173,6 +173,9 @@ class ContinuumSolver {
   std::vector<double> hourglass_scratch_;
   std::vector<double> cell_velocity_;  ///< cell-centre velocity of this step, 3 per cell (update_stress)
   bool nonlocal_ = false;              ///< material.rheology == "nonlocal"
+  /// dilatancy.enabled, off while relax_to_equilibrium holds phi frozen (a volume
+  /// change that cannot happen would pump the pressure of every creeping cell).
+  bool dilatancy_ = false;
   // Scratch of one stress update, per cell (trial_stress -> plastic_update):
   std::vector<Eigen::Matrix3d> rotated_;  ///< old stress after the objective rotation, m g / d^2
   std::vector<Eigen::Matrix3d> trial_;    ///< elastic trial stress, m g / d^2
