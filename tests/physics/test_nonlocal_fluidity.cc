@@ -112,6 +112,7 @@ Scene nonlocal_patch(const PointCase& pc) {
   s.yield = YieldParams{};  // mu_s = mu_y(0.6) = mu_0 = 0.40
   s.nonlocal.b = pc.b;
   s.nonlocal.tolerance = 1e-14;
+  s.dilatancy.enabled = false;  // the shear part alone, p unchanged (the volume change: test_dilatancy)
   return s;
 }
 

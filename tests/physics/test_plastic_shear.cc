@@ -29,6 +29,7 @@ ShearResult shear_patch(double strain, double phi, double rate = 0.05, bool rate
   s.material.phi = phi;
   s.yield = YieldParams{};  // the default, phi-dependent Drucker-Prager law
   s.material.rheology = "local";  // the return onto mu_y (the nonlocal update: test_nonlocal_fluidity)
+  s.dilatancy.enabled = false;    // the shear part alone, p unchanged (the volume change: test_dilatancy)
   s.yield.rate_dependent = rate_dependent;
   ContinuumSolver solver(s);
   test::set_uniform_stress(solver, -10.0 * Eigen::Matrix3d::Identity());
