@@ -77,9 +77,9 @@ struct NonlocalParams {
 /// toward the packing of steady flow at its inertial number; the critical
 /// friction is mu_y(phi_c) ([yield]). Used with either rheology.
 struct DilatancyParams {
-  bool enabled = true;   ///< plastic volume change on (false: isochoric plastic flow); on measures better (docs/calibration.md)
+  bool enabled = false;  ///< plastic volume change on (false: isochoric plastic flow); off by default (docs/calibration.md)
   double k = 4.0;        ///< K_dil: beta = K_dil (phi - phi_eq); 4 = yield.beta (Taylor: mu - mu_c = beta at I -> 0)
-  double phi_c = 0.59;   ///< critical packing fraction, phi_eq at I -> 0 (fitted on the 6 d silo)
+  double phi_c = 0.59;   ///< critical packing fraction, phi_eq at I -> 0 (fitted on the 6 d silo with orifice.beverloo_k 0.7)
   double a_phi = 0.2;    ///< phi_eq = phi_c - a_phi I (below b / yield.beta for steady mu(I) to rise with I)
 };
 
@@ -90,7 +90,7 @@ struct OrificeParams {
   bool open = false;     ///< open at t = 0
   /// Beverloo's k: the free-fall arch over the slot spans width - beverloo_k d
   /// (particles cannot use the last ~d/2 at each edge), d.
-  double beverloo_k = 0.7;
+  double beverloo_k = 1.2;
   /// Cap the downward speed over the slot by the free fall from that arch;
   /// false: no cap, the stress-free exit alone (issue 12: does Beverloo come out of the rheology?).
   bool exit_cap = true;

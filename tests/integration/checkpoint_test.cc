@@ -300,7 +300,7 @@ TEST(Checkpoint, BadCheckpointsExit65WithAClearMessage) {
   rewrite_scene(good, other_grid, changed);
   const std::string coupled_scene = tmp.file("coupled_scene.h5");
   changed = scene_text;
-  const size_t enabled = changed.find("enabled = false");
+  const size_t enabled = changed.find("enabled = false", changed.find("[discrete]"));  // not [dilatancy]
   ASSERT_NE(enabled, std::string::npos);
   changed.replace(enabled, 15, "enabled = true ");
   rewrite_scene(good, coupled_scene, changed);

@@ -24,20 +24,16 @@
 namespace granflow {
 namespace {
 
-/// The rheologies checked: the local one as it was calibrated (k 1.3, no
-/// dilatancy; r^2 0.9954), and the default nonlocal one with the default
-/// dilatancy (k 0.7; r^2 0.9874, 0.9920 before dilatancy at k 1.2: the
-/// rheology limits how well the material above keeps up with the arch, and
-/// the dilated exit the more so at narrow slots, so its bound is 0.985, down
-/// from 0.99 with dilatancy on by default).
+/// The rheologies checked: the local one with the k it was calibrated with
+/// (1.3; r^2 0.9954), and the default nonlocal one (k 1.2; r^2 0.9920: the
+/// rheology limits how well the material above keeps up with the arch, so
+/// its bound is 0.99).
 struct Rheology {
   const char* name;
   double beverloo_k;
-  bool dilatancy;
   double min_r2;
 };
-const Rheology kLocal{"local", 1.3, false, 0.995},
-    kNonlocal{"nonlocal", OrificeParams{}.beverloo_k, DilatancyParams{}.enabled, 0.985};
+const Rheology kLocal{"local", 1.3, 0.995}, kNonlocal{"nonlocal", OrificeParams{}.beverloo_k, 0.99};
 
 /// Mass rate out of the slot per unit depth, m / (tau d), over 1.5 .. 4 tau
 /// after opening (the test column is one cell deep: depth = h).
@@ -45,7 +41,6 @@ double discharge_rate(double width, double h, const Rheology& rheology) {
   Scene s = test::column(40.0, 30.0, h, 0.5);
   s.material.rheology = rheology.name;
   s.orifice.beverloo_k = rheology.beverloo_k;
-  s.dilatancy.enabled = rheology.dilatancy;
   s.orifice.center = 20.0;
   s.orifice.width = width;
   ContinuumSolver solver(s);

@@ -124,12 +124,8 @@ TEST(Clamps, OrdinaryDrainageStaysWithinTheStatedBounds) {
   // The transport's floor and the surface's stranding, summed over the run: below 1 %.
   EXPECT_LT(t.phi.floored, 0.01 * initial);
   EXPECT_LT(t.phi.stranded, 0.01 * initial);
-  // Particles stopped at a wall move a fraction of a radius: measured 0.204 d
-  // (Beverloo k 1.2, no dilatancy), 0.259 d at k 0.7 without and 0.266 d with
-  // dilatancy (the defaults since issue 12 item 2: the wider arch carries the
-  // particles at the slot's edges faster into the closed base); bound raised
-  // from 0.25 to 0.3 d for that, still under 0.6 of a radius.
-  EXPECT_LT(t.particles.largest_push, 0.3);
+  // Particles stopped at a wall move a fraction of a radius.
+  EXPECT_LT(t.particles.largest_push, 0.25);
 }
 
 }  // namespace

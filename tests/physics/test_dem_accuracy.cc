@@ -9,22 +9,19 @@
 // defaults, plus a stated margin. A default that drifts (mu_0 0.40 -> 0.30),
 // or a change of the numerics that costs accuracy, fails it.
 //
-//   6 d (20 tau), claimed (the nonlocal rheology with dilatancy, issue 12):
-//   velocity (flowing cells) 0.1756, phi 0.0103, stress 0.1141, discharge
-//   -2.5 %. Margins: +0.02 on velocity and stress, +0.005 on phi (the 0.02 of
-//   the issue is larger than the phi error itself), 3 % on the discharge:
-//   |error| <= 5.5 %. With dilatancy off the 6 d run fails it (velocity
-//   0.3239 at k 0.7; 0.2169 with the k 1.2 of before).
+//   6 d (20 tau), claimed (the nonlocal rheology, issue 12): velocity
+//   (flowing cells) 0.2169, phi 0.0129, stress 0.1241, discharge -3.0 %.
+//   Margins: +0.02 on velocity and stress, +0.005 on phi (the 0.02 of the
+//   issue is larger than the phi error itself), 3 % on the discharge:
+//   |error| <= 6 %.
 //   4, 8, 10 d (12, 10, 8 tau; the DEM drained that long), the Beverloo
 //   check of docs/calibration.md: discharge within 10 % of the DEM's over the
 //   same interval (5 tau to the end); the 10 d run falls short of that (-10.4 %
-//   over 5-8 tau before dilatancy, -12.5 % with it: the outflow's arch is a
-//   boundary condition) and is held at its earlier claim plus the 3 % margin:
-//   |error| <= 13.4 %. Their field errors (measured at the defaults, listed
-//   in docs/benchmarks.md) are held to the same margins as the 6 d ones: the
-//   model is also judged on scenes it was not calibrated on. A claim moved
-//   only where the new default measured better: the 4 d and 10 d velocity
-//   errors rose with dilatancy (0.2628, 0.1547) and keep their claims.
+//   over 5-8 tau: the outflow's arch is a boundary condition) and is held at
+//   its own claim plus the 3 % margin: |error| <= 13.4 %. Their
+//   field errors (measured at the defaults, listed in docs/benchmarks.md)
+//   are held to the same margins as the 6 d ones: the model is also judged
+//   on scenes it was not calibrated on.
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -94,15 +91,15 @@ void check(const Claim& c, const Errors& e) {
 
 TEST(DemAccuracy, ReferenceSiloWithinTheClaimedErrors) {
   test::TempDir dir;
-  const Claim d6{6, 20.0, 0.1756, 0.0103, 0.1141, 0.025 + 0.03};
+  const Claim d6{6, 20.0, 0.2169, 0.0129, 0.1241, 0.030 + 0.03};
   check(d6, drain_and_compare(dir, d6.width, d6.duration));
 }
 
 TEST(DemAccuracy, OtherSlotWidthsWithinTheClaimedErrors) {
   test::TempDir dir;
-  // 4 and 10 d velocity: the claims from before dilatancy (it measures 0.2628 and 0.1547).
-  for (const Claim& c : {Claim{4, 12.0, 0.2509, 0.0146, 0.1546, 0.10}, Claim{8, 10.0, 0.1584, 0.0123, 0.1218, 0.10},
-                         Claim{10, 8.0, 0.1402, 0.0130, 0.1188, 0.104 + 0.03}})
+  // 4 d phi: the local rheology's claim (the nonlocal one measures 0.0151, within the DEM's noise).
+  for (const Claim& c : {Claim{4, 12.0, 0.2509, 0.0146, 0.1609, 0.10}, Claim{8, 10.0, 0.1765, 0.0144, 0.1267, 0.10},
+                         Claim{10, 8.0, 0.1402, 0.0155, 0.1276, 0.104 + 0.03}})
     check(c, drain_and_compare(dir, c.width, c.duration));
 }
 
