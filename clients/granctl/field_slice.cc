@@ -23,12 +23,15 @@ FieldSlice slice_of(const granflow::FieldFrame& frame, WatchField field) {
   slice.origin_x = frame.origin()[0];
   slice.origin_z = frame.origin()[2];
   slice.values.assign(nx * nz, 0.0);
+  slice.solid.assign(nx * nz, 0.0);
+  const bool has_solid = frame.solid().size() == cells;
   for (std::size_t k = 0; k < nz; ++k)
     for (std::size_t i = 0; i < nx; ++i) {
-      double phi = 0, value = 0;
+      double phi = 0, value = 0, solid = 0;
       for (std::size_t j = 0; j < ny; ++j) {
         const std::size_t c = (k * ny + j) * nx + i;
         phi += frame.phi()[c];
+        if (has_solid) solid += frame.solid()[c];
         switch (field) {
           case WatchField::phi: break;
           case WatchField::speed: {
@@ -45,8 +48,10 @@ FieldSlice slice_of(const granflow::FieldFrame& frame, WatchField field) {
       }
       phi /= double(ny);
       value /= double(ny);
+      slice.solid[k * nx + i] = solid / double(ny);
       double& out = slice.values[k * nx + i];
-      if (field == WatchField::phi) out = phi;
+      if (slice.is_solid(i, k)) out = std::numeric_limits<double>::quiet_NaN();
+      else if (field == WatchField::phi) out = phi;
       else out = phi < empty_phi ? std::numeric_limits<double>::quiet_NaN() : value;
     }
   return slice;

@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <limits>
+#include <optional>
 
 namespace granflow::granctl {
 
@@ -29,6 +30,11 @@ constexpr std::array<Rgb, 9> viridis{{{68, 1, 84},
                                       {253, 231, 37}}};
 
 constexpr const char* ramp = " .:-=+*#%@";  ///< plain mode, low to high
+/// The pushed plate's cells: plain mode's hatching (not in the ramp), and in
+/// colour a neutral grey (viridis has none), a shade glyph where both stacked cells are plate.
+constexpr char solid_char = '/';
+constexpr const char* solid_glyph = "\u2592";
+constexpr Rgb solid_light{170, 170, 170}, solid_dark{90, 90, 90};
 
 double unit_value(double v, const ColorScale& s) {
   if (!(s.high > s.low)) return 0;
@@ -65,17 +71,23 @@ FieldSlice coarsened(const FieldSlice& slice, std::size_t f) {
   out.nz = (slice.nz + f - 1) / f;
   out.h = slice.h * f;
   out.values.assign(out.nx * out.nz, 0.0);
+  out.solid.assign(out.nx * out.nz, 0.0);
   for (std::size_t K = 0; K < out.nz; ++K)
     for (std::size_t I = 0; I < out.nx; ++I) {
-      double sum = 0;
-      int n = 0;
+      double sum = 0, solid = 0;
+      int n = 0, cells = 0;
       for (std::size_t k = K * f; k < std::min(slice.nz, (K + 1) * f); ++k)
-        for (std::size_t i = I * f; i < std::min(slice.nx, (I + 1) * f); ++i)
+        for (std::size_t i = I * f; i < std::min(slice.nx, (I + 1) * f); ++i) {
+          ++cells;
+          solid += slice.solid.empty() ? 0.0 : slice.solid[k * slice.nx + i];
           if (const double v = slice.at(i, k); !std::isnan(v)) {
             sum += v;
             ++n;
           }
-      out.values[K * out.nx + I] = n ? sum / n : std::numeric_limits<double>::quiet_NaN();
+        }
+      out.solid[K * out.nx + I] = solid / cells;
+      out.values[K * out.nx + I] =
+          n && !out.is_solid(I, K) ? sum / n : std::numeric_limits<double>::quiet_NaN();
     }
   return out;
 }
@@ -115,20 +127,30 @@ std::string render_heat_map(const FieldSlice& slice, const ColorScale& scale, Co
     out += "\u2502";
     for (std::size_t i = 0; i < s.nx; ++i) {
       if (plain) {
-        out += ramp_char(s.at(i, lower), scale);
+        out += s.is_solid(i, lower) ? solid_char : ramp_char(s.at(i, lower), scale);
         continue;
       }
-      const double below = s.at(i, lower);
-      const double above = lower + 1 < s.nz ? s.at(i, lower + 1) : std::numeric_limits<double>::quiet_NaN();
-      if (std::isnan(above) && std::isnan(below)) {
+      const bool has_above = lower + 1 < s.nz;
+      const bool solid_below = s.is_solid(i, lower), solid_above = has_above && s.is_solid(i, lower + 1);
+      if (solid_below && solid_above) {
+        out += color_code(solid_light, false, colors) + color_code(solid_dark, true, colors) + solid_glyph + "\x1b[0m";
+        continue;
+      }
+      // A half's colour: the plate's grey, the value's, or none (empty).
+      const auto half = [&](bool exists, bool solid, double v) -> std::optional<Rgb> {
+        if (!exists || (!solid && std::isnan(v))) return std::nullopt;
+        return solid ? solid_light : color_at(unit_value(v, scale));
+      };
+      const std::optional<Rgb> below = half(true, solid_below, s.at(i, lower));
+      const std::optional<Rgb> above = half(has_above, solid_above, has_above ? s.at(i, lower + 1) : 0.0);
+      if (!above && !below) {
         out += ' ';
-      } else if (std::isnan(above)) {  // lower half block in the lower cell's colour
-        out += color_code(color_at(unit_value(below, scale)), false, colors) + "\u2584\x1b[0m";
-      } else if (std::isnan(below)) {
-        out += color_code(color_at(unit_value(above, scale)), false, colors) + "\u2580\x1b[0m";
+      } else if (!above) {  // lower half block in the lower cell's colour
+        out += color_code(*below, false, colors) + "\u2584\x1b[0m";
+      } else if (!below) {
+        out += color_code(*above, false, colors) + "\u2580\x1b[0m";
       } else {
-        out += color_code(color_at(unit_value(above, scale)), false, colors) +
-               color_code(color_at(unit_value(below, scale)), true, colors) + "\u2580\x1b[0m";
+        out += color_code(*above, false, colors) + color_code(*below, true, colors) + "\u2580\x1b[0m";
       }
     }
     out += "\u2502\n";
@@ -138,6 +160,17 @@ std::string render_heat_map(const FieldSlice& slice, const ColorScale& scale, Co
   out += "\u2518\n";
   if (f > 1) out += fmt::format("(blocks of {} x {} cells averaged to fit)\n", f, f);
   return out;
+}
+
+std::string render_solid_key(const FieldSlice& slice, Colors colors) {
+  bool any = false;
+  for (std::size_t k = 0; k < slice.nz && !any; ++k)
+    for (std::size_t i = 0; i < slice.nx && !any; ++i) any = slice.is_solid(i, k);
+  if (!any) return "";
+  const std::string glyph = colors == Colors::plain ? std::string(1, solid_char)
+                                                    : color_code(solid_light, false, colors) +
+                                                          color_code(solid_dark, true, colors) + solid_glyph + "\x1b[0m";
+  return glyph + " the pushed plate (solid, no material)\n";
 }
 
 std::string render_legend(const std::string& label, const ColorScale& scale, Colors colors) {

@@ -2,7 +2,9 @@
 // cell shows two grid cells stacked (the upper-half block U+2580 with the
 // upper cell as foreground and the lower one as background), so grid cells
 // stay square; plain mode uses one ASCII character per cell from a ramp.
-// Colours follow the viridis map (dark purple = low, yellow = high).
+// Colours follow the viridis map (dark purple = low, yellow = high). Cells
+// of the pushed plate (FieldSlice::is_solid) are not values: '/' in plain
+// mode, neutral grey in colour (a shade glyph where both stacked cells are plate).
 #pragma once
 
 #include <string>
@@ -28,6 +30,9 @@ Colors resolve_colors(Colors requested);
 /// are averaged in square blocks until it fits `max_columns` x `max_lines`.
 std::string render_heat_map(const FieldSlice& slice, const ColorScale& scale, Colors colors, int max_columns,
                             int max_lines);
+
+/// One line naming the plate's glyph, or "" when no cell of `slice` is plate.
+std::string render_solid_key(const FieldSlice& slice, Colors colors);
 
 /// One line: `label low [colour bar] high`.
 std::string render_legend(const std::string& label, const ColorScale& scale, Colors colors);

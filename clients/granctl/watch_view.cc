@@ -82,12 +82,14 @@ std::string frame_json(const granflow::FieldFrame& frame, const FieldSlice& slic
                        const ColorScale& scale, const std::optional<granflow::Status>& status) {
   double low = INFINITY, high = -INFINITY, sum = 0;
   std::size_t n = 0;
-  std::string rows = "[";
+  std::string rows = "[", solid = "[";
   for (std::size_t k = 0; k < slice.nz; ++k) {
     rows += k ? ", [" : "[";
+    solid += k ? ", [" : "[";
     for (std::size_t i = 0; i < slice.nx; ++i) {
       const double v = slice.at(i, k);
       rows += (i ? ", " : "") + json_number(v);
+      solid += (i ? ", " : "") + std::string(slice.is_solid(i, k) ? "1" : "0");
       if (std::isfinite(v)) {
         low = std::min(low, v);
         high = std::max(high, v);
@@ -96,8 +98,10 @@ std::string frame_json(const granflow::FieldFrame& frame, const FieldSlice& slic
       }
     }
     rows += "]";
+    solid += "]";
   }
   rows += "]";
+  solid += "]";
   JsonObject j;
   j.add("unit", frame.unit())
       .add("step", static_cast<std::uint64_t>(frame.step()))
@@ -115,6 +119,7 @@ std::string frame_json(const granflow::FieldFrame& frame, const FieldSlice& slic
       .add("mean", n ? sum / n : NAN);
   if (status) j.add("health", status->health()).add("discharged", static_cast<std::uint64_t>(status->discharged()));
   j.add_raw("slice", rows);
+  j.add_raw("solid", solid);
   return j.str() + "\n";
 }
 
@@ -126,6 +131,7 @@ std::string frame_text(const granflow::FieldFrame& frame, const FieldSlice& slic
   out += render_heat_map(slice, scale, colors, size.columns, std::max(4, size.lines - 4));
   const char* unit = field == WatchField::phi ? "" : field == WatchField::speed ? " (sqrt(g d))" : " (m g/d^2)";
   out += render_legend(field_name(field) + unit, scale, colors);
+  out += render_solid_key(slice, colors);
   return out;
 }
 

@@ -4,6 +4,7 @@
 #include <cstring>
 #include <filesystem>
 #include <functional>
+#include <optional>
 
 #include <H5Cpp.h>
 #include <fmt/format.h>
@@ -235,6 +236,7 @@ H5::H5File open_file(const std::string& path) {
 struct Recording::Impl {
   H5::H5File file;
   H5::DataSet phi, velocity, stress, surface;
+  std::optional<H5::DataSet> solid;  ///< absent in files written before /frames/solid
 };
 
 Recording::Recording(const std::string& path) : impl_(std::make_unique<Impl>()), path_(path) {
@@ -317,6 +319,7 @@ Recording::Recording(const std::string& path) : impl_(std::make_unique<Impl>()),
     impl_->velocity = field("/frames/velocity", 3);
     impl_->stress = field("/frames/stress", 6);
     impl_->surface = field("/frames/surface", 0);
+    if (file.nameExists("/frames/solid")) impl_->solid = field("/frames/solid", 0);
     return 0;
   });
 
@@ -360,6 +363,8 @@ void Recording::read_frame(size_t index, granflow::FieldFrame& out, const std::s
     read(impl_->velocity, out.velocity(), 3);
     read(impl_->stress, out.stress(), 6);
     read(impl_->surface, out.surface(), 0);
+    if (impl_->solid) read(*impl_->solid, out.solid(), 0);
+    else out.solid().assign(grid_.cells(), 0.0f);  // recorded before the plate's cells were marked
     return 0;
   });
 }

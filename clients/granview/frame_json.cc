@@ -102,10 +102,12 @@ std::vector<float> surface_heights(const granflow::FieldFrame& f) {
 }
 
 std::string frame_json(const granflow::FieldFrame& frame) {
-  const auto phi = encode(granctl::slice_of(frame, WatchField::phi));
+  const granctl::FieldSlice phi_slice = granctl::slice_of(frame, WatchField::phi);
+  const auto phi = encode(phi_slice);
   const auto speed = encode(granctl::slice_of(frame, WatchField::speed));
   const auto pressure = encode(granctl::slice_of(frame, WatchField::pressure));
   const std::vector<float> surface = surface_heights(frame);
+  const std::vector<float> solid(phi_slice.solid.begin(), phi_slice.solid.end());
   JsonObject j;
   j.add("unit", frame.unit())
       .add("step", static_cast<std::uint64_t>(frame.step()))
@@ -125,7 +127,8 @@ std::string frame_json(const granflow::FieldFrame& frame) {
       .add("pressure", pressure.data)
       .add("pressure_min", pressure.low)
       .add("pressure_max", pressure.high)
-      .add("surface", base64(surface.data(), surface.size() * sizeof(float)));
+      .add("surface", base64(surface.data(), surface.size() * sizeof(float)))
+      .add("solid", base64(solid.data(), solid.size() * sizeof(float)));
   return j.str();
 }
 

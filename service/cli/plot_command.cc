@@ -58,9 +58,10 @@ SessionFrame mean_frame(const SessionReader& session, const std::vector<size_t>&
       for (size_t q = 0; q < a.size(); ++q) a[q] += b[q];
     };
     add(sum.phi, f.phi), add(sum.velocity, f.velocity), add(sum.stress, f.stress), add(sum.surface, f.surface);
+    add(sum.solid, f.solid);
   }
   const float w = 1.0f / float(frames.size());
-  for (auto* a : {&sum.phi, &sum.velocity, &sum.stress, &sum.surface})
+  for (auto* a : {&sum.phi, &sum.velocity, &sum.stress, &sum.surface, &sum.solid})
     for (float& v : *a) v *= w;
   return sum;
 }

@@ -14,6 +14,8 @@ namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 /// DEM cells below this packing fraction hold too few particles to show.
 constexpr double kDemMinPhi = 0.1;
+/// y-mean plate fraction from which a model cell is drawn as the solid plate.
+constexpr double kSolidCell = 0.5;
 
 /// An x-z slice of cell-centre velocities (NaN where there is no material).
 struct VelocitySlice {
@@ -96,7 +98,8 @@ Slice model_slice(const SessionGrid& grid, const SessionFrame& frame, PlotField 
   s.nx = grid.nx, s.nz = grid.nz, s.cell = grid.h;
   const size_t n = size_t(s.nx) * s.nz;
   // y-averages over the layers with material at the cell centre.
-  std::vector<double> phi(n, 0), v[3], sigma[6];
+  std::vector<double> phi(n, 0), solid(n, 0), v[3], sigma[6];
+  const bool has_solid = frame.solid.size() == grid.cells();
   for (auto& a : v) a.assign(n, 0);
   for (auto& a : sigma) a.assign(n, 0);
   std::vector<int> layers(n, 0);
@@ -104,6 +107,7 @@ Slice model_slice(const SessionGrid& grid, const SessionFrame& frame, PlotField 
     for (int j = 0; j < grid.ny; ++j)
       for (int i = 0; i < grid.nx; ++i) {
         const size_t cell = (size_t(k) * grid.ny + j) * grid.nx + i, c = size_t(k) * s.nx + i;
+        if (has_solid) solid[c] += frame.solid[cell] / grid.ny;
         if (!(frame.surface[cell] < 0)) continue;
         ++layers[c];
         phi[c] += frame.phi[cell];
@@ -113,8 +117,10 @@ Slice model_slice(const SessionGrid& grid, const SessionFrame& frame, PlotField 
   VelocitySlice vs{s.nx, s.nz, s.cell, std::vector<double>(n, kNaN), std::vector<double>(n, kNaN)};
   s.value.assign(n, kNaN);
   if (field == PlotField::principal_stress) s.sxx = s.szz = s.sxz = std::vector<double>(n, kNaN);
+  s.solid.assign(n, 0);
   for (size_t c = 0; c < n; ++c) {
-    if (layers[c] == 0) continue;
+    s.solid[c] = solid[c] >= kSolidCell;
+    if (layers[c] == 0 || s.solid[c]) continue;
     const double w = 1.0 / layers[c];
     const double vx = v[0][c] * w, vy = v[1][c] * w, vz = v[2][c] * w;
     vs.vx[c] = vx, vs.vz[c] = vz;

@@ -14,7 +14,8 @@
 //
 // Cells without material are NaN (blank in the picture): model cells whose
 // centre is outside the material (level set >= 0) in every y layer; DEM cells
-// with phi below 0.1 or nan.
+// with phi below 0.1 or nan. Model cells mostly inside the pushed plate
+// (y-mean /frames/solid >= 0.5) are NaN too and marked solid (drawn grey).
 #pragma once
 
 #include <string>
@@ -41,6 +42,8 @@ struct Slice {
   /// principal_stress only: in-plane stress per cell, compressive positive,
   /// m g/d^2: s_xx, s_zz, s_xz (NaN where there is no material).
   std::vector<double> sxx, szz, sxz;
+  /// Model slices: 1 where the cell is mostly inside the pushed plate (value NaN); empty for DEM slices.
+  std::vector<char> solid;
   double width() const { return nx * cell; }   ///< d
   double height() const { return nz * cell; }  ///< d
 };

@@ -27,6 +27,8 @@ constexpr double kBarWidth = 18;
 constexpr double kFont = 13;
 
 using Rgb = std::array<double, 3>;
+/// Cells inside the pushed plate: a neutral grey, outside viridis and darker than principal_stress's material grey.
+constexpr Rgb kSolidGrey{0.55, 0.55, 0.55};
 
 /// viridis at 0, 0.1, ..., 1.
 constexpr std::array<Rgb, 11> kViridis{{{0.267, 0.005, 0.329},
@@ -142,9 +144,11 @@ void draw_cells(cairo_t* cr, const Frame& f, const Slice& s, double lo, double h
   cairo_set_antialias(cr, CAIRO_ANTIALIAS_NONE);
   for (int k = 0; k < s.nz; ++k)
     for (int i = 0; i < s.nx; ++i) {
-      const double v = s.value[size_t(k) * s.nx + i];
-      if (!std::isfinite(v)) continue;
-      const Rgb c = colour ? viridis((v - lo) / span) : Rgb{0.88, 0.88, 0.88};
+      const size_t cell = size_t(k) * s.nx + i;
+      const double v = s.value[cell];
+      const bool solid = !s.solid.empty() && s.solid[cell];
+      if (!std::isfinite(v) && !solid) continue;
+      const Rgb c = solid ? kSolidGrey : colour ? viridis((v - lo) / span) : Rgb{0.88, 0.88, 0.88};
       cairo_set_source_rgb(cr, c[0], c[1], c[2]);
       const double x0 = std::round(f.px(i * s.cell)), x1 = std::round(f.px((i + 1) * s.cell));
       const double z0 = std::round(f.pz((k + 1) * s.cell, s.height())), z1 = std::round(f.pz(k * s.cell, s.height()));

@@ -3,7 +3,8 @@
 // of the field with one shared colour bar, or for principal_stress short line
 // segments along the major (black) and minor (blue; red if tensile) principal
 // directions, of length proportional to the stress, with a scale segment in
-// place of the colour bar. Cells without material are left white.
+// place of the colour bar. Cells without material are left white; cells
+// inside the pushed plate (Slice::solid) are filled a neutral grey.
 #pragma once
 
 #include <optional>

@@ -106,6 +106,7 @@ void SessionRecorder::tick(const RunModel& model, bool model_ok, Clock::time_poi
     f.velocity.assign(v.velocity.begin(), v.velocity.end());
     f.stress.assign(v.stress.begin(), v.stress.end());
     f.surface.assign(v.surface.begin(), v.surface.end());
+    f.solid.assign(v.solid.begin(), v.solid.end());
     if (push(std::move(f), true))
       logger("io")->debug("handed frame {} (t = {:.6g} tau) to the recording", ++frames_handed_, time);
     next_frame_ = std::max(next_frame_ + frame_period_, now);
@@ -296,6 +297,7 @@ void SessionRecorder::write_frame(const FrameItem& f) {
   v.velocity = f.velocity;
   v.stress = f.stress;
   v.surface = f.surface;
+  v.solid = f.solid;
   const auto start = Clock::now();
   writer_->append(v, f.wall);
   write_seconds_ += std::chrono::duration<double>(Clock::now() - start).count();

@@ -107,7 +107,7 @@ class SessionRecorder {
   struct FrameItem {
     double wall = 0, time = 0;
     int64_t step = 0, discharged = 0, particles_in = 0;
-    std::vector<double> phi, velocity, stress, surface;
+    std::vector<double> phi, velocity, stress, surface, solid;
   };
   struct SnapshotItem {
     double time = 0;

@@ -29,6 +29,8 @@ void fill_field_frame(granflow::FieldFrame& out, const std::string& unit, const 
   copy_f32(out.velocity(), frame.velocity);
   copy_f32(out.stress(), frame.stress);
   copy_f32(out.surface(), frame.surface);
+  if (frame.solid.empty()) out.solid().assign(frame.phi.size(), 0.0f);  // no plate
+  else copy_f32(out.solid(), frame.solid);
 }
 
 }  // namespace granflow::dds

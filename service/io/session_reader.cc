@@ -1,6 +1,7 @@
 #include "io/session_reader.hh"
 
 #include <algorithm>
+#include <optional>
 
 #include <H5Cpp.h>
 #include <fmt/format.h>
@@ -28,6 +29,7 @@ std::vector<double> read_series(const H5::DataSet& ds, size_t n) {
 struct SessionReader::Impl {
   H5::H5File file;
   H5::DataSet phi, velocity, stress, surface;
+  std::optional<H5::DataSet> solid;  ///< absent in files written before /frames/solid
 };
 
 SessionReader::SessionReader(const std::string& path) : impl_(std::make_unique<Impl>()), path_(path) {
@@ -68,6 +70,7 @@ SessionReader::SessionReader(const std::string& path) : impl_(std::make_unique<I
     impl_->velocity = impl_->file.openDataSet("/frames/velocity");
     impl_->stress = impl_->file.openDataSet("/frames/stress");
     impl_->surface = impl_->file.openDataSet("/frames/surface");
+    if (impl_->file.nameExists("/frames/solid")) impl_->solid = impl_->file.openDataSet("/frames/solid");
     if (impl_->file.nameExists("/frames/discharged"))
       discharged_ = read_series(impl_->file.openDataSet("/frames/discharged"), n);
     return 0;
@@ -101,6 +104,8 @@ SessionFrame SessionReader::frame(size_t index) const {
     read(impl_->velocity, f.velocity, 3);
     read(impl_->stress, f.stress, 6);
     read(impl_->surface, f.surface, 0);
+    if (impl_->solid) read(*impl_->solid, f.solid, 0);
+    else f.solid.assign(grid_.cells(), 0.0f);
     return 0;
   });
   return f;

@@ -28,6 +28,7 @@ struct SessionFrame {
   std::vector<float> velocity;  ///< 3 per cell: vx vy vz, sqrt(g d)
   std::vector<float> stress;    ///< 6 per cell: xx yy zz yz xz xy, Cauchy tensile positive, m g / d^2
   std::vector<float> surface;   ///< 1 per cell: level set, d, negative inside the material
+  std::vector<float> solid;     ///< 1 per cell: fraction inside the pushed plate, 0..1 (0 in files without /frames/solid)
 };
 
 class SessionReader {

@@ -184,7 +184,7 @@ struct SessionWriter::Impl {
   std::string path;
   Grid grid;
   H5::H5File file;
-  H5::DataSet time, step, phi, velocity, stress, surface;
+  H5::DataSet time, step, phi, velocity, stress, surface, solid;
   long frames = 0;
   bool open = false;
   std::vector<float> buffer;  // one field of one frame as float32
@@ -205,7 +205,7 @@ struct SessionWriter::Impl {
 
   /// Every open dataset (to close them).
   std::vector<H5::DataSet*> datasets() {
-    std::vector<H5::DataSet*> all{&time, &step, &phi, &velocity, &stress, &surface};
+    std::vector<H5::DataSet*> all{&time, &step, &phi, &velocity, &stress, &surface, &solid};
     if (recording)
       for (H5::DataSet* ds : {&wall_time, &commands, &status, &state}) all.push_back(ds);
     if (has_particles)
@@ -309,6 +309,7 @@ SessionWriter::SessionWriter(const std::string& path, const Grid& grid, const st
     m.velocity = create_series(f, "velocity", H5::PredType::IEEE_F32LE, {nz, ny, nx, 3}, true);
     m.stress = create_series(f, "stress", H5::PredType::IEEE_F32LE, {nz, ny, nx, 6}, true);
     m.surface = create_series(f, "surface", H5::PredType::IEEE_F32LE, {nz, ny, nx}, true);
+    m.solid = create_series(f, "solid", H5::PredType::IEEE_F32LE, {nz, ny, nx}, true);
     write_string_attr(m.time, "units", "tau");
     write_string_attr(m.step, "units", "continuum steps");
     write_string_attr(m.phi, "units", "1");
@@ -317,6 +318,7 @@ SessionWriter::SessionWriter(const std::string& path, const Grid& grid, const st
     write_string_attr(m.stress, "units", "m g / d^2");
     write_string_attr(m.stress, "components", "xx yy zz yz xz xy (Cauchy, tensile positive)");
     write_string_attr(m.surface, "units", "d");
+    write_string_attr(m.solid, "units", "1 (fraction of the cell inside the pushed plate)");
     if (recording) {
       m.wall_time = create_series(f, "wall_time", H5::PredType::IEEE_F64LE, {}, false);
       write_string_attr(m.wall_time, "units", "s since the recording started");
@@ -359,8 +361,8 @@ void SessionWriter::append_frame_with(const FrameView& frame, const double* wall
   Impl& m = *impl_;
   VERIFY(m.open, "append() on a closed session");
   const size_t n = m.grid.cells();
-  VERIFY(frame.phi.size() == n && frame.surface.size() == n && frame.velocity.size() == 3 * n &&
-             frame.stress.size() == 6 * n,
+  VERIFY(frame.phi.size() == n && frame.surface.size() == n && (frame.solid.empty() || frame.solid.size() == n) &&
+             frame.velocity.size() == 3 * n && frame.stress.size() == 6 * n,
          "frame field sizes do not match the session grid");
   write_journal::begin("frame", m.frames + 1, m.path);
   hdf5_guard(m.path, "cannot append a frame", [&] {
@@ -376,6 +378,8 @@ void SessionWriter::append_frame_with(const FrameView& frame, const double* wall
     append_frame(m.velocity, i, f32(frame.velocity), flt);
     append_frame(m.stress, i, f32(frame.stress), flt);
     append_frame(m.surface, i, f32(frame.surface), flt);
+    if (frame.solid.empty()) m.buffer.assign(n, 0.0f);  // no plate
+    append_frame(m.solid, i, frame.solid.empty() ? m.buffer.data() : f32(frame.solid), flt);
     if (m.has_particles) {
       append_frame(m.discharged, i, &frame.discharged, H5::PredType::NATIVE_INT64);
       append_frame(m.particles_in, i, &frame.particles_in, H5::PredType::NATIVE_INT64);

@@ -12,6 +12,9 @@
 //   /frames/stress    [T][nz][ny][nx][6]   float32, xx yy zz yz xz xy, Cauchy,
 //                                          tensile positive, m g / d^2
 //   /frames/surface   [T][nz][ny][nx]      float32, level set, d, negative inside
+//   /frames/solid     [T][nz][ny][nx]      float32, fraction of the cell inside the
+//                                          pushed plate, 0..1 (absent in files written
+//                                          before it was added: read as 0)
 //
 // Every series has an unlimited first dimension. Field series are chunked one
 // frame per chunk and deflate-compressed (with shuffle); time and step in chunks
@@ -69,6 +72,7 @@ struct FrameView {
   std::span<const double> velocity;  ///< 3 per cell (vx, vy, vz), sqrt(g d)
   std::span<const double> stress;    ///< 6 per cell (xx yy zz yz xz xy), m g / d^2
   std::span<const double> surface;   ///< 1 per cell, level set, d
+  std::span<const double> solid;     ///< 1 per cell, fraction inside the pushed plate, 0..1 (1: no material); empty = 0
   int64_t discharged = 0;            ///< coupled runs: cumulative particles out through the orifice
   int64_t particles_in = 0;          ///< coupled runs: particles in the container
 };
@@ -158,7 +162,8 @@ class SessionWriter {
   SessionWriter& operator=(const SessionWriter&) = delete;
 
   /// Appends one frame and flushes the file. The spans must have cells() (phi,
-  /// surface), 3 cells() (velocity) and 6 cells() (stress) values; throws
+  /// surface; solid, or none for 0 everywhere), 3 cells() (velocity) and 6
+  /// cells() (stress) values; throws
   /// std::logic_error if not, OutputError on an HDF5 failure.
   void append(const FrameView& frame);
   /// A recording's append: the frame and its wall time (s since the recording

@@ -51,6 +51,7 @@ struct SessionLayout {
   double origin[3] = {0, 0, 0};  ///< x, y, z, d
   std::vector<double> time;      ///< frame times, tau (the complete frames)
   std::vector<hsize_t> phi_dims, velocity_dims, stress_dims, surface_dims;  ///< source extents
+  std::vector<hsize_t> solid_dims;  ///< source extent of /frames/solid; empty in files written before it
   bool particles = false;
   std::vector<double> snapshot_time;   ///< tau, complete snapshots
   std::vector<hsize_t> present;        ///< particles present (rows 0 .. n-1) per snapshot
@@ -120,6 +121,7 @@ SessionLayout read_layout(const H5::H5File& file, const std::string& path) {
     s.velocity_dims = field("/frames/velocity", 3);
     s.stress_dims = field("/frames/stress", 6);
     s.surface_dims = field("/frames/surface", 0);
+    if (file.nameExists("/frames/solid")) s.solid_dims = field("/frames/solid", 0);
     return 0;
   });
   if (s.time.empty()) throw DataError(fmt::format("{}: the session has no frames", path));
@@ -297,6 +299,9 @@ void write_companion(const std::string& path, const H5::H5File& session, const S
       create_virtual(g, "phi", H5::PredType::IEEE_F32LE, scalar, session_name, "/frames/phi", s.phi_dims, {whole}, &nan);
       create_virtual(g, "surface", H5::PredType::IEEE_F32LE, scalar, session_name, "/frames/surface", s.surface_dims,
                      {whole}, &nan);
+      if (!s.solid_dims.empty())
+        create_virtual(g, "solid", H5::PredType::IEEE_F32LE, scalar, session_name, "/frames/solid", s.solid_dims,
+                       {whole}, &nan);
       const VirtualMapping vectors{{{0, 0, 0, 0}, {nz, ny, nx, 3}}, {{k, 0, 0, 0, 0}, {1, nz, ny, nx, 3}}};
       create_virtual(g, "velocity", H5::PredType::IEEE_F32LE, {nz, ny, nx, 3}, session_name, "/frames/velocity",
                      s.velocity_dims, {vectors}, &nan);
@@ -393,6 +398,7 @@ std::string xdmf_text(const SessionLayout& s, const std::string& companion_name)
     attribute("pressure", "Scalar", cells);
     attribute("stress", "Tensor6", cells + " 6");
     attribute("surface", "Scalar", cells);
+    if (!s.solid_dims.empty()) attribute("solid", "Scalar", cells);
     x += "</Grid>\n";
   }
   x += "</Grid>\n";

@@ -7,11 +7,11 @@
 //   SESSION.xdmf     XDMF 3 text: a temporal collection of 3DCoRectMesh grids,
 //                    one per frame (Time = /frames/time), with cell attributes
 //                    phi, speed, velocity (Vector), pressure, stress (Tensor6),
-//                    surface; and, when the session has /particles, a temporal
+//                    surface, solid (when the session has /frames/solid); and, when the session has /particles, a temporal
 //                    collection of Polyvertex grids, one per snapshot with
 //                    particles, with node attributes id and diameter.
 //   SESSION.xdmf.h5  HDF5 companion: per frame, HDF5 virtual datasets mapping
-//                    the session's frame slice of phi, velocity, surface and
+//                    the session's frame slice of phi, velocity, surface, solid and
 //                    stress (reordered to XDMF's Tensor6 order xx xy xz yy yz
 //                    zz) without copying them, and the derived speed |v|
 //                    (sqrt(g d)) and pressure -(sxx+syy+szz)/3 (m g/d^2) as

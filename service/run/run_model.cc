@@ -112,18 +112,22 @@ FrameView RunModel::frame(std::vector<double>& velocity) const {
   const ContinuumSolver& s = continuum();
   velocity = s.cell_velocity();
   frame_phi_ = s.phi();
+  frame_stress_ = s.stress();
   const std::vector<double>& fill = s.fill();
-  for (size_t c = 0; c < fill.size(); ++c)
-    if (fill[c] <= 0.0) {
-      frame_phi_[c] = 0.0;
-      velocity[3 * c] = velocity[3 * c + 1] = velocity[3 * c + 2] = 0.0;
-    }
+  const std::vector<double>& solid = s.plate_solid_fraction();
+  for (size_t c = 0; c < fill.size(); ++c) {
+    if (fill[c] > 0.0 && solid[c] < 1.0) continue;
+    frame_phi_[c] = 0.0;
+    velocity[3 * c] = velocity[3 * c + 1] = velocity[3 * c + 2] = 0.0;
+    if (solid[c] >= 1.0) std::fill_n(frame_stress_.begin() + 6 * c, 6, 0.0);
+  }
   return {.time = s.time(),
           .step = s.steps(),
           .phi = frame_phi_,
           .velocity = velocity,
-          .stress = s.stress(),
+          .stress = frame_stress_,
           .surface = s.level_set(),
+          .solid = solid,
           .discharged = discharged(),
           .particles_in = particles_in()};
 }

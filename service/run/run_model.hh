@@ -83,8 +83,10 @@ class RunModel {
   /// holding no material (fill 0) read phi 0 and velocity 0 (their stress is
   /// 0 already): the model keeps a phi there for when the material returns,
   /// and extends the velocity two node layers past the surface for the level
-  /// set, neither of which is material to show. The view's phi points into
-  /// this model's buffer, valid until the next frame().
+  /// set, neither of which is material to show. `solid` is the fraction of
+  /// each cell inside the pushed plate; a cell wholly inside (solid 1) reads
+  /// phi, velocity and stress 0. The view's phi, stress and solid point into
+  /// this model's buffers, valid until the next frame().
   FrameView frame(std::vector<double>& velocity) const;
 
  private:
@@ -93,6 +95,7 @@ class RunModel {
   std::unique_ptr<ContinuumSolver> continuum_;  ///< the continuum alone, or null
   std::unique_ptr<CoupledModel> coupled_;       ///< the coupled model, or null
   mutable std::vector<double> frame_phi_;       ///< frame(): phi with the empty cells at 0
+  mutable std::vector<double> frame_stress_;    ///< frame(): stress with the plate's cells at 0
 };
 
 /// The model the scene asks for: coupled from its packing (generated, cached,

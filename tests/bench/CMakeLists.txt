@@ -25,3 +25,8 @@ set_target_properties(bench_dds_frames PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMA
 add_executable(drainage_widths drainage_widths.cc)
 target_link_libraries(drainage_widths PRIVATE granflow_io granflow_model CLI11::CLI11)
 set_target_properties(drainage_widths PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+# The shear band's width over a pushed plate's edge (FWHM of |dv_z/dx| at
+# z = 5, 10, 20 d; docs/benchmarks.md, "push_seed: the shear band").
+add_executable(push_band_widths push_band_widths.cc)
+target_link_libraries(push_band_widths PRIVATE granflow_run granflow_io granflow_model CLI11::CLI11)
+set_target_properties(push_band_widths PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)

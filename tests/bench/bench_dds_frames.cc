@@ -140,7 +140,8 @@ Received receive(const std::string& self, const std::string& scene, const std::v
         r.cpu_seconds = -(child.cpu_seconds() + own_cpu_seconds());
       }
       r.seconds = std::chrono::duration<double>(Clock::now() - first).count();
-      r.bytes = 4 * (frame.phi().size() + frame.velocity().size() + frame.stress().size() + frame.surface().size());
+      r.bytes = 4 * (frame.phi().size() + frame.velocity().size() + frame.stress().size() + frame.surface().size() +
+                      frame.solid().size());
       if (frame.step() + 1 == static_cast<uint64_t>(count)) goto done;
     }
   }

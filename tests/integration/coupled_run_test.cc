@@ -3,8 +3,11 @@
 // them, the particle keys of the summary, and bad packing files (exit 65).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <set>
 #include <string>
 #include <vector>
@@ -54,6 +57,55 @@ TEST(CoupledRun, EmptyCellsReadPhiAndVelocityZero) {
   // 16 x 20 cells, 4 frames: the top three rows (above 42.5 d) are empty in every frame.
   EXPECT_GE(empty, 3 * 16 * 4);
   EXPECT_GT(material, 10 * 16 * 4);
+}
+
+TEST(CoupledRun, PlateCellsReadSolid) {
+  // silo_push_recycle_small (8 x 1 x 10 cells of 2.5 d) with its plate under
+  // x = 12..18 pushed up at 1 d/tau from t = 0 to z_max = 5 d: /frames/solid
+  // is each cell's fraction inside the plate at the frame's plate height
+  // min(t, 5) (columns 5 and 6 wholly under it, 4 and 7 a fifth), and the
+  // cells wholly inside (solid 1) read phi, velocity and stress 0; the XDMF
+  // sidecar offers solid to ParaView.
+  test::TempDir tmp;
+  const std::string h5 = tmp.file("push.h5");
+  const auto r = granflow({"run", GRANFLOW_SOURCE_DIR "/config/tests/silo_push_recycle_small.toml", "--set",
+                           "push.speed=1", "--set", "push.z_max=5", "--duration", "6", "--frame-every", "1",
+                           "--quiet", "--out", h5});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  H5::H5File file(h5, H5F_ACC_RDONLY);
+  ASSERT_TRUE(file.nameExists("/frames/solid")) << "no /frames/solid in the session";
+  const std::vector<double> time = test::read_all(file.openDataSet("/frames/time"));
+  const std::vector<double> solid = test::read_all(file.openDataSet("/frames/solid"));
+  const std::vector<double> phi = test::read_all(file.openDataSet("/frames/phi"));
+  const std::vector<double> velocity = test::read_all(file.openDataSet("/frames/velocity"));
+  const std::vector<double> stress = test::read_all(file.openDataSet("/frames/stress"));
+  const size_t nx = 8, nz = 10, cells = nx * nz;
+  ASSERT_EQ(time.size(), 7u);
+  ASSERT_EQ(solid.size(), time.size() * cells);
+  ASSERT_EQ(phi.size(), solid.size());
+  const double cover[nx] = {0, 0, 0, 0, 0.2, 1, 1, 0.2}, h = 2.5;
+  long plate = 0, material = 0;
+  for (size_t f = 0; f < time.size(); ++f)
+    for (size_t c = 0; c < cells; ++c) {
+      const size_t i = c % nx, k = c / nx, q = f * cells + c;
+      const double want = cover[i] * std::clamp((std::min(time[f], 5.0) - k * h) / h, 0.0, 1.0);
+      EXPECT_NEAR(solid[q], want, 1e-4) << "frame " << f << " cell (" << i << ", " << k << ")";
+      if (solid[q] >= 1.0) {
+        ++plate;
+        EXPECT_EQ(phi[q], 0.0) << "plate cell (" << i << ", " << k << ") of frame " << f;
+        for (int n = 0; n < 3; ++n) EXPECT_EQ(velocity[3 * q + n], 0.0) << "plate cell " << c << " of frame " << f;
+        for (int n = 0; n < 6; ++n) EXPECT_EQ(stress[6 * q + n], 0.0) << "plate cell " << c << " of frame " << f;
+      } else if (i < 3 && k < 4) {
+        ++material;  // left of the plate, in the pile: material, not solid
+        EXPECT_GT(phi[q], 0.3) << "cell (" << i << ", " << k << ") of frame " << f;
+      }
+    }
+  // Frames at t = 3, 4: row 0 of columns 5, 6; t = 5, 6: rows 0 and 1.
+  EXPECT_EQ(plate, 2 * 2 + 2 * 4);
+  EXPECT_EQ(material, 7 * 3 * 4);
+  std::ifstream xdmf(tmp.file("push.xdmf"));
+  const std::string text((std::istreambuf_iterator<char>(xdmf)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("<Attribute Name=\"solid\""), std::string::npos) << "the XDMF sidecar lists no solid";
 }
 
 TEST(CoupledRun, CountsSnapshotsAndSummaryAgree) {

@@ -4,7 +4,8 @@
 // effect; a late joiner gets the last BoundaryState and Status
 // (transient-local) and FieldFrames from then on; two daemons of different
 // units share a domain without crosstalk; a numerical failure keeps the
-// service up until reset; a client killed mid-stream does no harm. Real processes, private network
+// service up until reset; a client killed mid-stream does no harm; the
+// plate's cells read solid in the FieldFrames. Real processes, private network
 // namespace (deploy/netns-launch).
 #include <signal.h>
 #include <sys/wait.h>
@@ -201,6 +202,43 @@ TEST(DaemonCommands, LateJoinerGetsLastStateAndStatusThenFrames) {
     EXPECT_GT(f.phi()[bottom_centre], 0.3f);
     EXPECT_LT(f.surface()[bottom_centre], 0.0f);  // inside the material
   }
+  daemon->signal(SIGTERM);
+  EXPECT_EQ(daemon->wait_for(10), 0) << daemon->err();
+}
+
+TEST(DaemonCommands, PlateCellsReadSolidInFieldFrames) {
+  // column_small (10 x 2.5 x 25 d, cells of 2.5 d) with the plate under
+  // x = 5..10 rising at 1 d/tau from t = 0 to z_max = 4 d: from t = 2.5 tau
+  // the plate fills the bottom row of columns 2 and 3 (solid 1: phi,
+  // velocity and stress 0 there, told from empty space by solid), and at
+  // t = 4 tau it covers 0.6 of the row above. Columns 0 and 1 are material.
+  const int domain = granflow::test::dds_domain::daemon_plate;
+  auto daemon = start_daemon(domain, "silo", "config/tests/column_small.toml",
+                             {"--pace", "max", "--set", "push.x_min=5", "--set", "push.x_max=10", "--set",
+                              "push.z_max=4", "--set", "push.speed=1"});
+  DaemonClient client(domain, "silo");
+  ASSERT_TRUE(client.wait_for_daemon()) << daemon->err();
+  auto* fields = client.participant().create_reader("silo", granflow::dds::TopicKind::fields);
+  auto f = granflow::test::wait_sample<granflow::FieldFrame>(fields, 60,
+                                                             [](const auto& s) { return s.sim_time() > 4.5; });
+  ASSERT_TRUE(f) << "no FieldFrame past t = 4.5 tau; daemon log:\n" << daemon->err();
+  const size_t nx = f->nx(), cells = nx * f->ny() * f->nz();
+  ASSERT_EQ(nx, 4u);
+  ASSERT_EQ(f->solid().size(), cells) << "the FieldFrame carries no solid array";
+  long plate = 0;
+  for (size_t c = 0; c < cells; ++c) {
+    const size_t i = c % nx, k = c / (nx * f->ny());
+    const float want = i < 2 ? 0.0f : k == 0 ? 1.0f : k == 1 ? 0.6f : 0.0f;
+    EXPECT_NEAR(f->solid()[c], want, 1e-5) << "cell " << c << " (i " << i << ", k " << k << ")";
+    if (want != 1.0f) continue;
+    ++plate;
+    EXPECT_EQ(f->phi()[c], 0.0f) << "plate cell " << c;
+    for (int q = 0; q < 3; ++q) EXPECT_EQ(f->velocity()[3 * c + q], 0.0f) << "plate cell " << c;
+    for (int q = 0; q < 6; ++q) EXPECT_EQ(f->stress()[6 * c + q], 0.0f) << "plate cell " << c;
+  }
+  EXPECT_EQ(plate, 2 * long(f->ny()));
+  EXPECT_GT(f->phi()[0], 0.3f) << "material left of the plate";
+  EXPECT_LT(f->stress()[2], 0.0f);
   daemon->signal(SIGTERM);
   EXPECT_EQ(daemon->wait_for(10), 0) << daemon->err();
 }

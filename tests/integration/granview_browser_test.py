@@ -12,7 +12,8 @@ the page shows the acknowledgement; a command the daemon rejects shows its
 reason; the page measures the frames it draws per second; with the silo
 paused, the pixel at the centre of every cell of the phi, speed and pressure
 maps has matplotlib's viridis colour of the value the daemon published for
-that cell (read over DDS by the test's own dds_frame_dump, the slice computed
+that cell (or, after the page's push control raised the plate to 5 d, the
+plate's grey in the cells the daemon published as the plate) (read over DDS by the test's own dds_frame_dump, the slice computed
 here from the raw arrays); a --read-only granview has no controls and
 answers a forged command with 403. Saves a screenshot to
 ARTIFACTS/granview.png.
@@ -145,17 +146,24 @@ def viridis_reference():
     return colour
 
 
-EMPTY_RGB = [40, 40, 48]  # the page's colour for an empty cell (NaN)
-EMPTY_PHI = 0.05          # y-mean phi below which speed and pressure are not drawn (docs/granview.md)
+EMPTY_RGB = [40, 40, 48]     # the page's colour for an empty cell (NaN)
+SOLID_RGB = [150, 150, 150]  # the page's colour for a cell of the pushed plate
+EMPTY_PHI = 0.05             # y-mean phi below which speed and pressure are not drawn (docs/granview.md)
+SOLID_CELL = 0.5             # y-mean solid fraction from which a cell is drawn as the plate (docs/granview.md)
+SOLID = "solid"              # a cell of the plate in published_slices
+# The plate under x = 20..30 d of silo_small (cells 8..11), up to 5 d (rows 0, 1):
+PLATE_ARGS = ["--set", "push.x_min=20", "--set", "push.x_max=30", "--set", "push.z_max=5"]
+PLATE_CELLS = 4 * 2
 COLOUR_TOLERANCE = 4      # of 255 per channel: the page's 33-stop table is within 2 of the full map
 
 
 def published_slices(frame):
     """phi, speed and pressure on the x-z plane (y-averaged, [k][i], None =
-    empty) from a FieldFrame as published (dds_frame_dump's JSON): the test's
-    own reading of docs/granview.md, not the server's code."""
+    empty, SOLID = the plate in every map) from a FieldFrame as published
+    (dds_frame_dump's JSON): the test's own reading of docs/granview.md, not
+    the server's code."""
     nx, ny, nz = frame["nx"], frame["ny"], frame["nz"]
-    phi, vel, sig = frame["phi"], frame["velocity"], frame["stress"]
+    phi, vel, sig, solid = frame["phi"], frame["velocity"], frame["stress"], frame["solid"]
     out = {"phi": [], "speed": [], "pressure": []}
     for k in range(nz):
         rows = {key: [] for key in out}
@@ -164,6 +172,10 @@ def published_slices(frame):
             p = sum(phi[c] for c in cells) / ny
             speed = sum((vel[3 * c] ** 2 + vel[3 * c + 1] ** 2 + vel[3 * c + 2] ** 2) ** 0.5 for c in cells) / ny
             pressure = sum(-(sig[6 * c] + sig[6 * c + 1] + sig[6 * c + 2]) / 3 for c in cells) / ny
+            if sum(solid[c] for c in cells) / ny >= SOLID_CELL:
+                for key in rows:
+                    rows[key].append(SOLID)
+                continue
             rows["phi"].append(p)
             rows["speed"].append(None if p < EMPTY_PHI else speed)
             rows["pressure"].append(None if p < EMPTY_PHI else pressure)
@@ -172,12 +184,14 @@ def published_slices(frame):
     return out
 
 
-def check_heat_map_colours(driver, dump_dir, unit="silo"):
+def check_heat_map_colours(driver, dump_dir, expected_plate, unit="silo"):
     """Each heat map's pixel at the centre of every cell (but where the white
     free-surface line crosses it) has the colour viridis gives the value the
     daemon published for that cell (phi on 0..0.7, speed and pressure on
-    0..the frame's largest), or the empty-cell grey. The daemon is paused, so
-    the page's last frame and the dump's converge on the same step."""
+    0..the frame's largest), the empty-cell grey, or, in `expected_plate`
+    cells the daemon published as the pushed plate (y-mean solid >= 0.5), the
+    plate's grey. The daemon is paused, so the page's last frame and the
+    dump's converge on the same step."""
     def shown():
         return driver.execute_script(f"""
             const p = window.granview.units[{json.dumps(unit)}];
@@ -207,7 +221,7 @@ def check_heat_map_colours(driver, dump_dir, unit="silo"):
         if key == "phi":
             low, high = 0.0, 0.7
         else:
-            finite = [v for row in values for v in row if v is not None]
+            finite = [v for row in values for v in row if v is not None and v != SOLID]
             low, high = 0.0, (max(finite) if finite and max(finite) > 0 else 1e-6)
         x0, y0, scale = geometry["x0"], geometry["y0"], geometry["scale"]
         points, expected = [], []
@@ -222,7 +236,7 @@ def check_heat_map_colours(driver, dump_dir, unit="silo"):
                         continue
                 v = values[k][i]
                 points.append([px, py, i, k, v])
-                expected.append(EMPTY_RGB if v is None else viridis((v - low) / (high - low)))
+                expected.append(EMPTY_RGB if v is None else SOLID_RGB if v == SOLID else viridis((v - low) / (high - low)))
         pixels = driver.execute_script("""
             const c = document.getElementById(arguments[0]);
             const d = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;
@@ -235,14 +249,19 @@ def check_heat_map_colours(driver, dump_dir, unit="silo"):
             if diff > COLOUR_TOLERANCE or got[3] != 255:
                 bad.append(f"cell ({i}, {k}) value {v}: drawn {got[:3]}, viridis {[round(c) for c in want]}")
         empty = sum(1 for p in points if p[4] is None)
+        plate = sum(1 for p in points if p[4] == SOLID)
         spread = len({tuple(round(c) for c in e) for e in expected})
-        summary.append(f"{key}: {len(points)} cells ({empty} empty, {spread} distinct colours), worst {worst:.1f}/255")
+        summary.append(f"{key}: {len(points)} cells ({empty} empty, {plate} plate, {spread} distinct colours), "
+                       f"worst {worst:.1f}/255")
+        check(plate == expected_plate, f"{key}: {expected_plate} cells of the plate sampled ({plate})")
         check(len(points) >= nx * nz // 2 and spread >= 5,
               f"{key}: most cells sampled ({len(points)} of {nx * nz}) and the values spread ({spread} colours)")
         check(not bad, f"{key} map: every sampled cell within {COLOUR_TOLERANCE}/255 of viridis"
                        + ("" if not bad else f"; {len(bad)} off, e.g. " + "; ".join(bad[:4])))
-    print(f"heat map colours at step {step} (range speed 0..{max(v for r in slices['speed'] for v in r if v is not None):.4g}, "
-          f"pressure 0..{max(v for r in slices['pressure'] for v in r if v is not None):.4g}): " + "; ".join(summary))
+    def largest(key):
+        return max(v for r in slices[key] for v in r if v is not None and v != SOLID)
+    print(f"heat map colours at step {step} (range speed 0..{largest('speed'):.4g}, "
+          f"pressure 0..{largest('pressure'):.4g}): " + "; ".join(summary))
 
 
 def cpu_seconds(pid):
@@ -280,7 +299,7 @@ def main():
     driver = None
     try:
         daemon_args = args.daemon_arg or ["--set", "discrete.enabled=true", "--set", "container.depth=3.5",
-                                          "--set", "discrete.recycle=true"]
+                                          "--set", "discrete.recycle=true"] + PLATE_ARGS
         env_cache = os.environ.setdefault("GRANFLOW_CACHE", os.path.join(tmp, "cache"))
         daemon = procs.start("granflowd", [args.granflowd, "--scene", args.scene, "--unit", "silo", "--domain",
                                            str(args.domain), "--pace", "max", "--status-hz", "4"] + daemon_args)
@@ -353,11 +372,23 @@ def main():
         driver.save_screenshot(shot)
         check(os.path.getsize(shot) > 10000, f"screenshot saved: {shot}")
 
+        # The plate up to its top (5 d) from the page's push control, so two rows
+        # of cells are the plate in the frames the colours are checked on.
+        plate = not args.daemon_arg
+        if plate:
+            speed = driver.find_element(By.ID, "silo-speed")
+            speed.clear()
+            speed.send_keys("1")
+            driver.find_element(By.ID, "silo-push").click()
+            wait_for("the push", lambda: driver.find_element(By.ID, "silo-ack").text.startswith("accepted: push"), 30)
+            wait_for("the plate at its top", lambda: driver.find_element(By.ID, "silo-state-plate").text == "height 5 d", 90)
+            print("ok: the page's BoundaryState shows the plate at 5 d")
+
         # The colours: paused, the page's last frame is the last one published; its
         # pixels against the values the test read from DDS.
         driver.find_element(By.ID, "silo-pause").click()
         wait_for("the pause", lambda: driver.find_element(By.ID, "silo-ack").text.startswith("accepted: pause"), 30)
-        check_heat_map_colours(driver, dump_dir)
+        check_heat_map_colours(driver, dump_dir, PLATE_CELLS if plate else 0)
         driver.find_element(By.ID, "silo-resume").click()
         wait_for("the resume", lambda: driver.find_element(By.ID, "silo-ack").text.startswith("accepted: resume"), 30)
 

@@ -1,9 +1,12 @@
 // The flowing zone of a draining silo: time-averaged -v_z across the width at
 // fixed heights and its full width at half maximum, as test_drainage_w40 and
-// tests/bench/drainage_widths measure it against the DEM's FWHM.
+// tests/bench/drainage_widths measure it against the DEM's FWHM; and the
+// shear band over a pushed plate's edge (tests/bench/push_band_widths): the
+// FWHM of |dv_z/dx| of the same time-averaged profile.
 #pragma once
 
 #include <algorithm>
+#include <cmath>
 #include <vector>
 
 #include "model/continuum/continuum_solver.hh"
@@ -42,6 +45,17 @@ inline double fwhm(const std::vector<double>& v, double dx) {
   const double xl = l > 0 ? (l - 1 + (half - v[l - 1]) / (v[l] - v[l - 1])) * dx : 0.0;
   const double xr = r + 1 < v.size() ? (r + (v[r] - half) / (v[r] - v[r + 1])) * dx : (v.size() - 1) * dx;
   return xr - xl;
+}
+
+/// |dv/dx| of a profile sampled at spacing dx (centred differences, one-sided
+/// at the ends): a shear band's profile, whose fwhm() is the band's width.
+inline std::vector<double> abs_gradient(const std::vector<double>& v, double dx) {
+  std::vector<double> g(v.size(), 0.0);
+  for (size_t q = 0; q < v.size() && v.size() > 1; ++q) {
+    const size_t a = q > 0 ? q - 1 : q, b = q + 1 < v.size() ? q + 1 : q;
+    g[q] = std::abs(v[b] - v[a]) / ((b - a) * dx);
+  }
+  return g;
 }
 
 /// Sums -v_z across the width (every dx from x = 0) at each height.

@@ -23,6 +23,7 @@ inline constexpr int daemon_fuzz = 119;  // tests/integration/command_fuzz_test.
 inline constexpr int daemon_systemd = 120;  // tests/integration/daemon_systemd_test.cc
 inline constexpr int daemon_restore_latest = 121;
 inline constexpr int daemon_metrics = 122;  // tests/integration/daemon_metrics_test.cc
+inline constexpr int daemon_plate = 131;
 inline constexpr int bench_frames = 130;  // and its secured run
 
 // DDS-Security (tests/integration/dds_security_test.cc).

@@ -47,6 +47,7 @@ std::string frame_json(const granflow::FieldFrame& f) {
   append_array(out, "velocity", f.velocity());
   append_array(out, "stress", f.stress());
   append_array(out, "surface", f.surface());
+  append_array(out, "solid", f.solid());
   out += "}\n";
   return out;
 }

@@ -29,6 +29,7 @@ TEST(FieldFrameBuilder, CarriesTheModelFieldsAsFloat32InSessionOrder) {
   ASSERT_EQ(frame.stress().size(), 6 * g.cells());
   ASSERT_EQ(frame.velocity().size(), 3 * g.cells());
   ASSERT_EQ(frame.surface().size(), g.cells());
+  ASSERT_EQ(frame.solid().size(), g.cells());
   const std::vector<double> v = s.cell_velocity();
   long empty = 0;
   for (size_t c = 0; c < g.cells(); ++c) {
@@ -37,6 +38,7 @@ TEST(FieldFrameBuilder, CarriesTheModelFieldsAsFloat32InSessionOrder) {
     empty += !material;
     ASSERT_EQ(frame.phi()[c], material ? static_cast<float>(s.phi()[c]) : 0.0f);
     ASSERT_EQ(frame.surface()[c], static_cast<float>(s.level_set()[c]));
+    ASSERT_EQ(frame.solid()[c], 0.0f);  // no plate
     for (int k = 0; k < 3; ++k)
       ASSERT_EQ(frame.velocity()[3 * c + k], material ? static_cast<float>(v[3 * c + k]) : 0.0f);
     for (int k = 0; k < 6; ++k) ASSERT_EQ(frame.stress()[6 * c + k], static_cast<float>(s.stress()[6 * c + k]));

@@ -32,7 +32,7 @@ Grid small_grid() {
 double value(int f, size_t n, int c, int field) { return field * 1000 + f * 100 + n + 0.1 * c; }
 
 struct Fields {
-  std::vector<double> phi, velocity, stress, surface;
+  std::vector<double> phi, velocity, stress, surface, solid;
 };
 
 Fields make_fields(const Grid& g, int f) {
@@ -40,6 +40,7 @@ Fields make_fields(const Grid& g, int f) {
   for (size_t n = 0; n < g.cells(); ++n) {
     x.phi.push_back(value(f, n, 0, 1));
     x.surface.push_back(value(f, n, 0, 4));
+    x.solid.push_back(value(f, n, 0, 5));
     for (int c = 0; c < 3; ++c) x.velocity.push_back(value(f, n, c, 2));
     for (int c = 0; c < 6; ++c) x.stress.push_back(value(f, n, c, 3));
   }
@@ -49,7 +50,7 @@ Fields make_fields(const Grid& g, int f) {
 void append(SessionWriter& w, const Grid& g, int f) {
   const Fields x = make_fields(g, f);
   w.append({.time = 0.25 * f, .step = 1000L * f + 7, .phi = x.phi, .velocity = x.velocity, .stress = x.stress,
-            .surface = x.surface});
+            .surface = x.surface, .solid = x.solid});
 }
 
 TEST(SessionWriter, LayoutShapesAndValues) {
@@ -89,7 +90,7 @@ TEST(SessionWriter, LayoutShapesAndValues) {
     int field;
   };
   for (const Expect& e : {Expect{"phi", 0, 1}, Expect{"velocity", 3, 2}, Expect{"stress", 6, 3},
-                          Expect{"surface", 0, 4}}) {
+                          Expect{"surface", 0, 4}, Expect{"solid", 0, 5}}) {
     SCOPED_TRACE(e.name);
     const H5::DataSet ds = file.openDataSet(std::string("/frames/") + e.name);
     std::vector<hsize_t> shape{3, 3, 2, 4}, chunk{1, 3, 2, 4}, maxd{H5S_UNLIMITED, 3, 2, 4};

@@ -21,6 +21,12 @@ const FIELDS = [
   {key: 'pressure', title: 'pressure p = -tr(sigma)/3', unit: 'm g/d²'},
 ];
 const HISTORY_SECONDS = 300;
+// Cells without material (NaN) and cells of the pushed plate (y-mean solid
+// fraction >= SOLID_CELL: at least half the cell inside the rigid plate),
+// neither a value: neutral colours outside viridis.
+const EMPTY_RGB = [40, 40, 48];
+const SOLID_RGB = [150, 150, 150];
+const SOLID_CELL = 0.5;
 
 // Viridis (dark purple = low, yellow = high): 33 stops at t = k/32 of
 // matplotlib's 256-entry table, rounded; linear between them, within 2 of 255
@@ -75,7 +81,7 @@ const MARGIN = {left: 44, right: 74, top: 22, bottom: 34};
 // Draws one heat map; returns where its cells are on the canvas (cell (i, k)
 // covers x0 + i*scale .. +scale, y0 + (nz-1-k)*scale .. +scale, z up) and the
 // colour range, kept per panel for tests (window.granview.units[u].maps).
-function drawHeatMap(canvas, frame, field, values, surface) {
+function drawHeatMap(canvas, frame, field, values, solid, surface) {
   const ctx = canvas.getContext('2d');
   const W = canvas.width, H = canvas.height;
   ctx.clearRect(0, 0, W, H);
@@ -94,8 +100,9 @@ function drawHeatMap(canvas, frame, field, values, surface) {
   for (let k = 0; k < nz; ++k)
     for (let i = 0; i < nx; ++i) {
       const v = values[k * nx + i], p = ((nz - 1 - k) * nx + i) * 4;
-      if (Number.isNaN(v)) { image.data[p] = 40; image.data[p + 1] = 40; image.data[p + 2] = 48; }
-      else { const c = viridis((v - low) / (high - low)); image.data[p] = c[0]; image.data[p + 1] = c[1]; image.data[p + 2] = c[2]; }
+      const c = solid && solid[k * nx + i] >= SOLID_CELL ? SOLID_RGB
+        : Number.isNaN(v) ? EMPTY_RGB : viridis((v - low) / (high - low));
+      image.data[p] = c[0]; image.data[p + 1] = c[1]; image.data[p + 2] = c[2];
       image.data[p + 3] = 255;
     }
   const off = canvas._offscreen && canvas._offscreen.width === nx && canvas._offscreen.height === nz
@@ -304,7 +311,8 @@ function onFrame(frame) {
   ++granview.framesReceived;
   const panel = ensurePanel(frame.unit);
   const surface = floats(frame.surface);
-  for (const f of FIELDS) panel.maps[f.key] = drawHeatMap(panel.canvases[f.key], frame, f, floats(frame[f.key]), surface);
+  const solid = frame.solid ? floats(frame.solid) : null;  // an older granview server sends none
+  for (const f of FIELDS) panel.maps[f.key] = drawHeatMap(panel.canvases[f.key], frame, f, floats(frame[f.key]), solid, surface);
   panel.frame = frame;
   panel.lastFrameAt = Date.now();
   panel.status.cells.frame.textContent = `step ${frame.step}, t = ${fmt(frame.sim_time, 5)} tau, ${frame.nx} × ${frame.nz} cells of ${fmt(frame.h)} d`;

@@ -85,6 +85,8 @@ class ContinuumSolver {
   const std::vector<double>& node_velocity() const;  ///< 3 per node, sqrt(g d)
   /// Fraction of each cell's volume filled with material (from the level set), 0..1.
   const std::vector<double>& fill() const;
+  /// Fraction of each cell's volume inside the pushed plate at its current height, 0..1 (0 everywhere without a plate).
+  const std::vector<double>& plate_solid_fraction() const { return solid_fraction_; }
   /// Total material mass in the grid, m (sum of rho_s phi fill V).
   double total_mass() const;
   /// Mass that has left through the orifice since t = 0, m.
