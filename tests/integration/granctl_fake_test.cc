@@ -363,6 +363,53 @@ assert abs(f["max"] - 0.18) < 1e-6 and f["scale_high"] == f["max"], f["max"]
   fake.stop_frames();
 }
 
+TEST(GranctlFake, WatchDrawsThePlateWithItsOwnGlyph) {
+  // The frame of WatchPrintsHeatMapFrames with the pushed plate under the
+  // right third (columns 8..11) up to the top of row 1: solid 1 there, phi 0
+  // (as the daemon publishes the plate's cells). Plain mode draws them '/',
+  // never a ramp value; colour mode a grey shade glyph; --json marks them.
+  FakeDaemon fake(domain::granctl_fake_plate, "silo");
+  constexpr uint32_t nx = 12, ny = 2, nz = 10;
+  granflow::FieldFrame frame = test_frame("silo", nx, ny, nz);
+  frame.solid().assign(std::size_t(nx) * ny * nz, 0.0f);
+  for (uint32_t k = 0; k < 2; ++k)
+    for (uint32_t j = 0; j < ny; ++j)
+      for (uint32_t i = 8; i < nx; ++i) {
+        const std::size_t c = (std::size_t(k) * ny + j) * nx + i;
+        frame.solid()[c] = 1.0f;
+        frame.phi()[c] = 0.0f;
+      }
+  fake.start_frames(frame);
+
+  const auto plain = granctl(granctl_args("silo", domain::granctl_fake_plate, 10, {"watch", "--colors", "plain"}));
+  ASSERT_EQ(plain.result.exit_code, 0) << plain.result.err;
+  // Rows 0 and 1 (phi 0 and 0.05: blank on the ramp) with the plate's four cells, bottom row last.
+  EXPECT_TRUE(contains(plain.result.out, "\u2502        ////\u2502\n\u2502        ////\u2502\n\u2514"))
+      << plain.result.out;
+  EXPECT_EQ(count(plain.result.out, "////"), 2) << plain.result.out;
+  EXPECT_TRUE(contains(plain.result.out, "/ the pushed plate")) << plain.result.out;
+
+  const auto colour = granctl(granctl_args("silo", domain::granctl_fake_plate, 10, {"watch", "--colors", "256"}));
+  ASSERT_EQ(colour.result.exit_code, 0) << colour.result.err;
+  // Rows 0 and 1 share the bottom text line: one shade glyph per plate column, and one in the key.
+  EXPECT_EQ(count(colour.result.out, "\u2592"), 4 + 1) << colour.result.out;
+
+  const auto json = granctl(granctl_args("silo", domain::granctl_fake_plate, 10, {"--json", "watch", "--field", "phi"}));
+  ASSERT_EQ(json.result.exit_code, 0) << json.result.err;
+  granflow::test::TempDir tmp;
+  const auto check = granflow::test::run_process({PYTHON3, "-c", R"(
+import json, sys
+f = json.loads(open(sys.argv[1]).readline())
+for k in range(10):
+    for i in range(12):
+        plate = k < 2 and i >= 8
+        assert f["solid"][k][i] == (1 if plate else 0), (k, i, f["solid"][k][i])
+        assert (f["slice"][k][i] is None) == plate, (k, i, f["slice"][k][i])
+)", tmp.write("watch.jsonl", json.result.out)});
+  EXPECT_EQ(check.exit_code, 0) << check.err << json.result.out;
+  fake.stop_frames();
+}
+
 TEST(GranctlFake, TwoProcessesAtOnceEachGetTheirOwnAck) {
   FakeDaemon fake(domain::granctl_fake_concurrent, "silo", {.delay_ms = 100});
   granflow::test::TimedResult a, b;
@@ -407,7 +454,7 @@ TEST(GranctlFake, WatchReceivesSeedSizedFrames) {
   FakeDaemon fake(domain::granctl_fake_big_frames, "silo");
   constexpr uint32_t nx = 340, ny = 4, nz = 25;
   fake.start_frames(test_frame("silo", nx, ny, nz));
-  const auto json = granctl(granctl_args("silo", domain::granctl_fake_big_frames, 10, {"--json", "watch", "--field", "pressure"}));
+  const auto json = granctl(granctl_args("silo", domain::granctl_fake_big_frames, 10, {"--json", "watch", "--field", "phi"}));
   ASSERT_EQ(json.result.exit_code, 0) << json.result.err;
   EXPECT_TRUE(contains(json.result.out, "\"nx\": 340, \"nz\": 25")) << json.result.out.substr(0, 300);
   EXPECT_TRUE(contains(json.result.out, "\"max\": 25,")) << "pressure -tr(stress)/3 = k + 1";

@@ -51,6 +51,7 @@ inline constexpr int granctl_fake_concurrent = 148;
 inline constexpr int granctl_fake_slow = 149;
 inline constexpr int granctl_fake_killed = 150;
 inline constexpr int granctl_fake_big_frames = 151;
+inline constexpr int granctl_fake_plate = 157;
 
 // granctl against the real granflowd (tests/integration/granctl_daemon_test.cc).
 inline constexpr int granctl_daemon_orifice = 152;

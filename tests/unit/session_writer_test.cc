@@ -169,7 +169,7 @@ TEST(SessionWriter, WrongFieldSizeIsAProgramError) {
   test::TempDir tmp;
   SessionWriter w(tmp.file("s.h5"), small_grid(), "");
   const std::vector<double> short_field(3);
-  EXPECT_THROW(w.append({.phi = short_field, .velocity = {}, .stress = {}, .surface = {}}), std::logic_error);
+  EXPECT_THROW(w.append({.phi = short_field, .velocity = {}, .stress = {}, .surface = {}, .solid = {}}), std::logic_error);
   EXPECT_EQ(w.frames(), 0);
 }
 
@@ -208,7 +208,7 @@ TEST(SessionWriter, CoupledSessionCountsAndH5mdSnapshots) {
     const Fields x = make_fields(g, 0);
     for (int f = 0; f < 3; ++f)
       w.append({.time = 0.5 * f, .step = 10L * f, .phi = x.phi, .velocity = x.velocity, .stress = x.stress,
-                .surface = x.surface, .discharged = f, .particles_in = 5 - f});
+                .surface = x.surface, .solid = {}, .discharged = f, .particles_in = 5 - f});
     w.append_particles(0.0, 0, make_particles(0, 5));
     w.append_particles(1.0, 20, make_particles(1, 3));  // two have left
     EXPECT_EQ(w.snapshots(), 2);
@@ -318,7 +318,7 @@ namespace {
 void append_recorded(SessionWriter& w, const Grid& g, int f) {
   const Fields x = make_fields(g, f);
   w.append({.time = 0.25 * f, .step = 1000L * f + 7, .phi = x.phi, .velocity = x.velocity, .stress = x.stress,
-            .surface = x.surface},
+            .surface = x.surface, .solid = x.solid},
            0.5 * f + 0.125);
 }
 
@@ -429,7 +429,7 @@ TEST(SessionWriterRecording, PlainSessionsCannotTakeRecordingRows) {
   SessionWriter w(tmp.file("plain.h5"), g, "x");
   EXPECT_THROW(w.append(CommandRecord{}), std::logic_error);
   const Fields x = make_fields(g, 0);
-  EXPECT_THROW(w.append({.phi = x.phi, .velocity = x.velocity, .stress = x.stress, .surface = x.surface}, 1.0),
+  EXPECT_THROW(w.append({.phi = x.phi, .velocity = x.velocity, .stress = x.stress, .surface = x.surface, .solid = {}}, 1.0),
                std::logic_error);
 }
 
