@@ -376,12 +376,18 @@ def main():
         # of cells are the plate in the frames the colours are checked on.
         plate = not args.daemon_arg
         if plate:
-            speed = driver.find_element(By.ID, "silo-speed")
+            speed = driver.find_element(By.ID, "silo-push-speed")
             speed.clear()
             speed.send_keys("1")
             driver.find_element(By.ID, "silo-push").click()
             wait_for("the push", lambda: driver.find_element(By.ID, "silo-ack").text.startswith("accepted: push"), 30)
-            wait_for("the plate at its top", lambda: driver.find_element(By.ID, "silo-state-plate").text == "height 5 d", 90)
+            end = time.monotonic() + 90
+            while driver.find_element(By.ID, "silo-state-plate").text != "height 5 d":
+                if time.monotonic() > end:
+                    fail("the plate did not reach its top; the page shows: "
+                         + driver.find_element(By.ID, "silo-state-plate").text + "; ack: "
+                         + driver.find_element(By.ID, "silo-ack").text + "; " + json.dumps(granctl_state(args)))
+                time.sleep(0.2)
             print("ok: the page's BoundaryState shows the plate at 5 d")
 
         # The colours: paused, the page's last frame is the last one published; its

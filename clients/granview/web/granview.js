@@ -245,7 +245,7 @@ function definitionList(keys) {
 function makeControls(panel) {
   const u = panel.unit;
   const width = el('input', {id: `${u}-width`, type: 'number', step: 'any', min: '0', value: '0', title: 'slot width in d (0 keeps the current width)'});
-  const speed = el('input', {id: `${u}-speed`, type: 'number', step: 'any', value: '0', title: 'plate speed in sqrt(g d), + is up'});
+  const speed = el('input', {id: `${u}-push-speed`, type: 'number', step: 'any', value: '0', title: 'plate speed in sqrt(g d), + is up'});
   const button = (id, text, body) => {
     const b = el('button', {id: `${u}-${id}`, type: 'button'}, text);
     b.addEventListener('click', () => sendCommand(panel, body()));
