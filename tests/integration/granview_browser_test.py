@@ -247,7 +247,7 @@ def check_heat_map_colours(driver, dump_dir, expected_plate, unit="silo"):
             diff = max(abs(got[c] - want[c]) for c in range(3))
             worst = max(worst, diff)
             if diff > COLOUR_TOLERANCE or got[3] != 255:
-                bad.append(f"cell ({i}, {k}) value {v}: drawn {got[:3]}, viridis {[round(c) for c in want]}")
+                bad.append(f"cell ({i}, {k}) value {v}: drawn {got[:3]}, expected {[round(c) for c in want]}")
         empty = sum(1 for p in points if p[4] is None)
         plate = sum(1 for p in points if p[4] == SOLID)
         spread = len({tuple(round(c) for c in e) for e in expected})
