@@ -454,7 +454,7 @@ TEST(GranctlFake, WatchReceivesSeedSizedFrames) {
   FakeDaemon fake(domain::granctl_fake_big_frames, "silo");
   constexpr uint32_t nx = 340, ny = 4, nz = 25;
   fake.start_frames(test_frame("silo", nx, ny, nz));
-  const auto json = granctl(granctl_args("silo", domain::granctl_fake_big_frames, 10, {"--json", "watch", "--field", "phi"}));
+  const auto json = granctl(granctl_args("silo", domain::granctl_fake_big_frames, 10, {"--json", "watch", "--field", "pressure"}));
   ASSERT_EQ(json.result.exit_code, 0) << json.result.err;
   EXPECT_TRUE(contains(json.result.out, "\"nx\": 340, \"nz\": 25")) << json.result.out.substr(0, 300);
   EXPECT_TRUE(contains(json.result.out, "\"max\": 25,")) << "pressure -tr(stress)/3 = k + 1";

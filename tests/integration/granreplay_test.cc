@@ -111,6 +111,9 @@ granflow::FieldFrame frame_from_file(const std::string& path, size_t index, cons
   f.velocity(field("/frames/velocity", 3));
   f.stress(field("/frames/stress", 6));
   f.surface(field("/frames/surface", 0));
+  // Sessions written before /frames/solid existed replay solid 0 (docs/granreplay.md).
+  f.solid(file.nameExists("/frames/solid") ? field("/frames/solid", 0)
+                                          : std::vector<float>(size_t(nx) * ny * nz, 0.0f));
   return f;
 }
 
