@@ -23,6 +23,7 @@ inline constexpr int daemon_fuzz = 119;  // tests/integration/command_fuzz_test.
 inline constexpr int daemon_systemd = 120;  // tests/integration/daemon_systemd_test.cc
 inline constexpr int daemon_restore_latest = 121;
 inline constexpr int daemon_metrics = 122;  // tests/integration/daemon_metrics_test.cc
+inline constexpr int daemon_plate = 131;
 inline constexpr int bench_frames = 130;  // and its secured run
 
 // DDS-Security (tests/integration/dds_security_test.cc).
@@ -50,6 +51,7 @@ inline constexpr int granctl_fake_concurrent = 148;
 inline constexpr int granctl_fake_slow = 149;
 inline constexpr int granctl_fake_killed = 150;
 inline constexpr int granctl_fake_big_frames = 151;
+inline constexpr int granctl_fake_plate = 157;
 
 // granctl against the real granflowd (tests/integration/granctl_daemon_test.cc).
 inline constexpr int granctl_daemon_orifice = 152;
