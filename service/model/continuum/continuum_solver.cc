@@ -144,8 +144,14 @@ void ContinuumSolver::update_solid_fraction() {
 
 void ContinuumSolver::recompute_fill() { fill_from_level_set(grid_, state_.level_set, solid_fraction_, state_.fill); }
 
+void ContinuumSolver::mark_stress_cells() {
+  stress_cell_.resize(grid_.cells());
+  for (size_t c = 0; c < grid_.cells(); ++c) stress_cell_[c] = carries_stress(c);
+}
+
 void ContinuumSolver::compute_node_mass() {
-  std::fill(state_.node_mass.begin(), state_.node_mass.end(), 0.0);
+  std::vector<double>& mass = state_.node_mass;
+  std::fill(mass.begin(), mass.end(), 0.0);
   const double volume = grid_.cell_volume();
   for (int k = 0; k < grid_.nz; ++k)
     for (int j = 0; j < grid_.ny; ++j)
@@ -153,7 +159,7 @@ void ContinuumSolver::compute_node_mass() {
         const size_t c = grid_.cell(i, j, k);
         const double share = kSolidDensity * state_.phi[c] * state_.fill[c] * volume / 8.0;
         if (share <= 0) continue;
-        for (size_t n : cell_corners(grid_, i, j, k)) state_.node_mass[n] += share;
+        for (size_t n : cell_corners(grid_, i, j, k)) mass[n] += share;
       }
 }
 
@@ -199,6 +205,7 @@ void ContinuumSolver::update_time_step(bool forced) {
 void ContinuumSolver::update_velocity(bool frozen) {
   const Grid& g = grid_;
   const double dt = state_.dt, volume = g.cell_volume(), gravity = scene_.physics.gravity;
+  mark_stress_cells();
   compute_node_mass();
   std::vector<double>& force = state_.force;
   std::fill(force.begin(), force.end(), 0.0);
@@ -207,50 +214,59 @@ void ContinuumSolver::update_velocity(bool frozen) {
     for (int j = 0; j < g.ny; ++j)
       for (int i = 0; i < g.nx; ++i) {
         const size_t c = g.cell(i, j, k);
-        if (!carries_stress(c)) continue;
+        if (!stress_cell_[c]) continue;
         const Eigen::Matrix3d sigma = stress_matrix(state_.stress, c) + stress_matrix(state_.viscous_stress, c);
         // Over the open orifice nothing lies below the base nodes: the weak
         // form's natural condition, no traction (sigma.n = 0), as at the free surface.
         add_internal_force(g, sigma, volume * state_.fill[c], i, j, k, force);
       }
-  for (size_t n = 0; n < g.nodes(); ++n) force[3 * n + 2] -= state_.node_mass[n] * gravity;
+  const std::vector<double>& mass = state_.node_mass;
+  for (size_t n = 0; n < g.nodes(); ++n) force[3 * n + 2] -= mass[n] * gravity;
 
-  // Convective acceleration (u.grad)u, upwind along each axis, from the old velocity.
-  std::vector<double> convection;
+  // Convective acceleration (u.grad)u, upwind along each axis, from the old
+  // velocity; written for the nodes holding mass (the only ones that read it).
+  const std::vector<double>& u = state_.velocity;
   if (!frozen) {
-    convection.assign(3 * g.nodes(), 0.0);
-    const std::vector<double>& u = state_.velocity;
+    convection_.resize(3 * g.nodes());
+    const size_t plane = size_t(g.nx + 1) * g.ny;
     for (int k = 0; k <= g.nz; ++k)
       for (int j = 0; j < g.ny; ++j)
         for (int i = 0; i <= g.nx; ++i) {
           const size_t n = g.node(i, j, k);
-          if (state_.node_mass[n] <= mass_floor_) continue;
-          auto upwind_diff = [&](int axis, double speed, double spacing) -> Eigen::Vector3d {
+          if (mass[n] <= mass_floor_) continue;
+          const double* un = &u[3 * n];
+          // speed * upwind difference -s (u_n - u_m) / spacing along one axis,
+          // m = the neighbour n + s (none beyond the walls, base and top, or without mass: 0).
+          auto upwind_term = [&](double speed, bool inside, size_t m, double spacing, double out[3]) {
             const int s = speed > 0 ? -1 : 1;
-            int ii = i, jj = j, kk = k;
-            (axis == 0 ? ii : axis == 1 ? jj : kk) += s;
-            if (ii < 0 || ii > g.nx || kk < 0 || kk > g.nz) return Eigen::Vector3d::Zero();
-            const size_t m = g.node(ii, jj, kk);
-            if (m == n || state_.node_mass[m] <= mass_floor_) return Eigen::Vector3d::Zero();
-            return -s * Eigen::Vector3d(u[3 * n] - u[3 * m], u[3 * n + 1] - u[3 * m + 1], u[3 * n + 2] - u[3 * m + 2]) /
-                   spacing;
+            double d[3] = {0.0, 0.0, 0.0};
+            if (inside && m != n && mass[m] > mass_floor_)
+              for (int q = 0; q < 3; ++q) d[q] = -s * (un[q] - u[3 * m + q]) / spacing;
+            for (int q = 0; q < 3; ++q) out[q] = speed * d[q];
           };
-          Eigen::Vector3d a = u[3 * n] * upwind_diff(0, u[3 * n], g.h) + u[3 * n + 2] * upwind_diff(2, u[3 * n + 2], g.h);
-          if (g.ny > 1) a += u[3 * n + 1] * upwind_diff(1, u[3 * n + 1], g.hy);
-          for (int q = 0; q < 3; ++q) convection[3 * n + q] = a[q];
+          const bool back_x = un[0] > 0, back_z = un[2] > 0;
+          double ax[3], az[3];
+          upwind_term(un[0], back_x ? i > 0 : i < g.nx, back_x ? n - 1 : n + 1, g.h, ax);
+          upwind_term(un[2], back_z ? k > 0 : k < g.nz, back_z ? n - plane : n + plane, g.h, az);
+          double* conv = &convection_[3 * n];
+          for (int q = 0; q < 3; ++q) conv[q] = ax[q] + az[q];
+          if (g.ny > 1) {  // y is periodic: the neighbour row wraps
+            double ay[3];
+            upwind_term(un[1], true, g.node(i, j + (un[1] > 0 ? -1 : 1), k), g.hy, ay);
+            for (int q = 0; q < 3; ++q) conv[q] += ay[q];
+          }
         }
   }
 
   for (size_t n = 0; n < g.nodes(); ++n) {
-    double* u = &state_.velocity[3 * n];
-    const double m = state_.node_mass[n];
+    double* un = &state_.velocity[3 * n];
+    const double m = mass[n];
     if (m <= mass_floor_) {
-      u[0] = u[1] = u[2] = 0.0;
+      un[0] = un[1] = un[2] = 0.0;
       continue;
     }
-    for (int q = 0; q < 3; ++q) u[q] += dt * (force[3 * n + q] / m - (frozen ? 0.0 : convection[3 * n + q]));
+    for (int q = 0; q < 3; ++q) un[q] += dt * (force[3 * n + q] / m - (frozen ? 0.0 : convection_[3 * n + q]));
   }
-
 }
 
 void ContinuumSolver::damp_hourglass() {
@@ -264,7 +280,8 @@ void ContinuumSolver::damp_hourglass() {
   const double dt_ref = 0.5 * spacing / wave_speed_;
   const double alpha = 1.0 - std::pow(1.0 - scene_.numerics.hourglass, state_.dt / dt_ref);
   if (alpha > 0) {
-    std::vector<char> constrained(g.nodes(), 0);
+    std::vector<char>& constrained = constrained_;
+    constrained.assign(g.nodes(), 0);
     for (int k = 0; k <= g.nz; ++k)
       for (int i = 0; i <= g.nx; ++i)
         if (boundaries_.is_constrained(state_, i, k))
@@ -309,10 +326,12 @@ void ContinuumSolver::apply_constraints() {
   // Extend the velocity into empty nodes next to the material (two layers),
   // so the level set just outside the surface moves with it.
   const Grid& g = grid_;
-  std::vector<char> has(g.nodes());
+  std::vector<char>& has = has_mass_;
+  has.resize(g.nodes());
   for (size_t n = 0; n < g.nodes(); ++n) has[n] = state_.node_mass[n] > mass_floor_;
   for (int layer = 0; layer < 2; ++layer) {
-    std::vector<char> next = has;
+    std::vector<char>& next = next_has_mass_;
+    next = has;
     for (int k = 0; k <= g.nz; ++k)
       for (int j = 0; j < g.ny; ++j)
         for (int i = 0; i <= g.nx; ++i) {
@@ -353,10 +372,10 @@ void ContinuumSolver::update_stress(bool frozen) {
 void ContinuumSolver::trial_stress(bool frozen) {
   const Grid& g = grid_;
   const double dt = state_.dt;
-  auto active = [this](size_t c) { return carries_stress(c); };
+  mark_stress_cells();
   if (!frozen) {
-    cell_velocity_ = cell_velocities(g, state_.velocity);
-    advect_upwind(g, cell_velocity_, dt, 6, state_.stress, active);
+    cell_velocities(g, state_.velocity, cell_velocity_);
+    advect_upwind(g, cell_velocity_, dt, 6, state_.stress, &stress_cell_, advect_scratch_);
   }
   rotated_.resize(g.cells());
   trial_.resize(g.cells());
@@ -370,7 +389,7 @@ void ContinuumSolver::trial_stress(bool frozen) {
     for (int j = 0; j < g.ny; ++j)
       for (int i = 0; i < g.nx; ++i) {
         const size_t c = g.cell(i, j, k);
-        if (!carries_stress(c)) continue;
+        if (!stress_cell_[c]) continue;
         const Eigen::Matrix3d L = velocity_gradient(g, state_.velocity, i, j, k);
         const Eigen::Matrix3d rotated = rotate_objectively(stress_matrix(state_.stress, c), L, dt);
         const Eigen::Matrix3d trial = rotated + elastic_increment(L, dt, moduli_);
@@ -391,8 +410,8 @@ void ContinuumSolver::trial_stress(bool frozen) {
 
 void ContinuumSolver::update_fluidity() {
   if (!nonlocal_) return;
-  fluidity_report_ = solve_fluidity(grid_, trial_material_, g_loc_, inv_xi2_, scene_.nonlocal.tolerance,
-                                    scene_.nonlocal.max_iterations, state_.fluidity);
+  fluidity_report_ = fluidity_solver_.solve(grid_, trial_material_, g_loc_, inv_xi2_, scene_.nonlocal.tolerance,
+                                            scene_.nonlocal.max_iterations, state_.fluidity);
 }
 
 void ContinuumSolver::plastic_update() {
@@ -401,7 +420,7 @@ void ContinuumSolver::plastic_update() {
   const double damping_time = scene_.numerics.elastic_damping * g.h / wave_speed_;
   const Eigen::Matrix3d identity = Eigen::Matrix3d::Identity();
   for (size_t c = 0; c < g.cells(); ++c) {
-    if (!carries_stress(c)) {
+    if (!stress_cell_[c]) {
       std::fill_n(&state_.stress[6 * c], 6, 0.0);
       std::fill_n(&state_.viscous_stress[6 * c], 6, 0.0);
       continue;
@@ -424,16 +443,17 @@ void ContinuumSolver::plastic_update() {
 void ContinuumSolver::transport() {
   const Grid& g = grid_;
   const double dt = state_.dt;
-  const std::vector<double> level_set_before = state_.level_set, fill_before = state_.fill,
-                            plate_before = solid_fraction_;
+  level_set_before_ = state_.level_set;
+  fill_before_ = state_.fill;
+  plate_before_ = solid_fraction_;
   // The surface and the plate move first; phi then follows the solid volume.
-  advect_upwind(g, cell_velocity_, dt, 1, state_.level_set, [](size_t) { return true; });
+  advect_upwind(g, cell_velocity_, dt, 1, state_.level_set, nullptr, advect_scratch_);
   if ((state_.step + 1) % scene_.numerics.reinit_every == 0) reinitialize_level_set(g, state_.level_set);
   update_solid_fraction();
   recompute_fill();
-  const PhiTransportInput input{level_set_before, fill_before, state_.fill, plate_before, solid_fraction_, dt, kPhiMax,
+  const PhiTransportInput input{level_set_before_, fill_before_, state_.fill, plate_before_, solid_fraction_, dt, kPhiMax,
                                 [this](int i) { return boundaries_.face_open_fraction(state_, i); }};
-  const PhiTransportResult moved = advect_phi(g, state_.velocity, input, state_.phi);
+  const PhiTransportResult moved = advect_phi(g, state_.velocity, input, state_.phi, phi_scratch_);
   state_.discharged_mass += kSolidDensity * moved.discharged;
   add_to(state_.phi_clamps, moved.clamps);
 }

@@ -23,6 +23,7 @@
 #include "model/phase_timer.hh"
 #include "model/scene.hh"
 #include "model/continuum/stress_update.hh"
+#include "model/continuum/transport.hh"
 #include "model/continuum/yield_law.hh"
 
 namespace granflow {
@@ -149,6 +150,9 @@ class ContinuumSolver {
  private:
   /// Cell c carries stress: holds material that is connected (phi >= phi_sep).
   bool carries_stress(size_t c) const;
+  /// stress_cell_ from the current fill and phi (they hold still from the
+  /// velocity phase to the end of the stress phase).
+  void mark_stress_cells();
   /// dt from the CFL limits, or numerics.dt when `forced`.
   void update_time_step(bool forced);
   /// Fill of every cell from the level set and the plate (solid_fraction_).
@@ -170,8 +174,17 @@ class ContinuumSolver {
   ContinuumState state_;
   PhaseTimings timings_;
   std::vector<double> solid_fraction_;  ///< per cell, inside the plate
-  std::vector<double> hourglass_scratch_;
   std::vector<double> cell_velocity_;  ///< cell-centre velocity of this step, 3 per cell (update_stress)
+  std::vector<char> stress_cell_;      ///< per cell: carries_stress(c), refreshed by mark_stress_cells()
+  FluiditySolver fluidity_solver_;     ///< the nonlocal solve and its scratch
+  // Scratch of the phases, kept so a step allocates nothing:
+  std::vector<double> convection_;         ///< (u.grad)u, 3 per node (update_velocity)
+  std::vector<double> hourglass_scratch_;  ///< hourglass velocity defect times mass, 3 per node
+  std::vector<char> constrained_;          ///< per node: carries a wall constraint (damp_hourglass)
+  std::vector<char> has_mass_, next_has_mass_;  ///< per node: holds mass or a velocity extended into it
+  std::vector<double> advect_scratch_;     ///< the old field of advect_upwind
+  std::vector<double> level_set_before_, fill_before_, plate_before_;  ///< per cell, before transport()
+  PhiTransportScratch phi_scratch_;
   bool nonlocal_ = false;              ///< material.rheology == "nonlocal"
   // Scratch of one stress update, per cell (trial_stress -> plastic_update):
   std::vector<Eigen::Matrix3d> rotated_;  ///< old stress after the objective rotation, m g / d^2

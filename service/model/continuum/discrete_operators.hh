@@ -47,4 +47,87 @@ void store_stress(std::vector<double>& stress, size_t cell, const Eigen::Matrix3
 void add_internal_force(const Grid& g, const Eigen::Matrix3d& sigma, double volume, int i, int j, int k,
                         std::vector<double>& force);
 
+// ---- definitions: inline, these run once per cell (or corner) per step ----
+
+
+inline std::array<size_t, 8> cell_corners(const Grid& g, int i, int j, int k) {
+  // Node index = (k * ny + j) * (nx + 1) + i; the y neighbour wraps at ny.
+  const size_t row = size_t(g.nx + 1), plane = row * g.ny;
+  const size_t j0 = size_t(j) * row, j1 = size_t(j + 1 == g.ny ? 0 : j + 1) * row;
+  const size_t k0 = size_t(k) * plane, k1 = k0 + plane;
+  const size_t i0 = size_t(i), i1 = i0 + 1;
+  return {k0 + j0 + i0, k0 + j0 + i1, k0 + j1 + i0, k0 + j1 + i1,
+          k1 + j0 + i0, k1 + j0 + i1, k1 + j1 + i0, k1 + j1 + i1};
+}
+
+inline CornerVelocities gather_corners(const Grid& g, const std::vector<double>& velocity, int i, int j, int k) {
+  const auto n = cell_corners(g, i, j, k);
+  CornerVelocities u;
+  for (int corner = 0; corner < 8; ++corner) u[corner] = Eigen::Map<const Eigen::Vector3d>(&velocity[3 * n[corner]]);
+  return u;
+}
+
+inline Eigen::Matrix3d velocity_gradient(const Grid& g, const CornerVelocities& u) {
+  // Sums of the corner velocities with the sign of each axis' weight.
+  Eigen::Vector3d dx = Eigen::Vector3d::Zero(), dy = Eigen::Vector3d::Zero(), dz = Eigen::Vector3d::Zero();
+  for (int corner = 0; corner < 8; ++corner) {
+    (corner & 1 ? dx += u[corner] : dx -= u[corner]);
+    (corner & 2 ? dy += u[corner] : dy -= u[corner]);
+    (corner & 4 ? dz += u[corner] : dz -= u[corner]);
+  }
+  Eigen::Matrix3d L;
+  L.col(0) = dx / (4.0 * g.h);
+  L.col(1) = dy / (4.0 * g.hy);
+  L.col(2) = dz / (4.0 * g.h);
+  return L;
+}
+
+inline Eigen::Matrix3d velocity_gradient(const Grid& g, const std::vector<double>& velocity, int i, int j, int k) {
+  return velocity_gradient(g, gather_corners(g, velocity, i, j, k));
+}
+
+inline Eigen::Vector3d cell_centre_velocity(const Grid& g, const std::vector<double>& velocity, int i, int j, int k) {
+  Eigen::Vector3d u = Eigen::Vector3d::Zero();
+  for (size_t node : cell_corners(g, i, j, k)) u += Eigen::Map<const Eigen::Vector3d>(&velocity[3 * node]);
+  return u / 8.0;
+}
+
+inline Eigen::Matrix3d stress_matrix(const std::vector<double>& stress, size_t cell) {
+  const double* s = &stress[6 * cell];
+  Eigen::Matrix3d m;
+  m << s[0], s[5], s[4],  //
+      s[5], s[1], s[3],   //
+      s[4], s[3], s[2];
+  return m;
+}
+
+inline void store_stress(std::vector<double>& stress, size_t cell, const Eigen::Matrix3d& m) {
+  double* s = &stress[6 * cell];
+  s[0] = m(0, 0);
+  s[1] = m(1, 1);
+  s[2] = m(2, 2);
+  s[3] = 0.5 * (m(1, 2) + m(2, 1));
+  s[4] = 0.5 * (m(0, 2) + m(2, 0));
+  s[5] = 0.5 * (m(0, 1) + m(1, 0));
+}
+
+inline void add_internal_force(const Grid& g, const Eigen::Matrix3d& sigma, double volume, int i, int j, int k,
+                        std::vector<double>& force) {
+  // f_corner = -V sigma w_corner, w = (+-1/(4h), +-1/(4hy), +-1/(4h)): the three
+  // signed columns of sigma scaled once, then added with each corner's signs.
+  const Eigen::Vector3d fx = -volume / (4.0 * g.h) * sigma.col(0), fy = -volume / (4.0 * g.hy) * sigma.col(1),
+                        fz = -volume / (4.0 * g.h) * sigma.col(2);
+  const bool ghost = k < 0;  // the ghost cell below the base: only its top corners (k = 0) exist
+  const auto n = cell_corners(g, i, j, ghost ? 0 : k);
+  for (int corner = 0; corner < 8; ++corner) {
+    const bool top = corner & 4;
+    if (ghost && !top) continue;
+    const size_t node = ghost ? n[corner - 4] : n[corner];
+    const Eigen::Vector3d f = (corner & 1 ? fx : -fx) + (corner & 2 ? fy : -fy) + (top ? fz : -fz);
+    force[3 * node] += f.x();
+    force[3 * node + 1] += f.y();
+    force[3 * node + 2] += f.z();
+  }
+}
+
 }  // namespace granflow

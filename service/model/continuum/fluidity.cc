@@ -20,115 +20,124 @@ LocalFluidity local_fluidity(const NonlocalParams& law, double mu_trial, double 
   return out;
 }
 
-namespace {
-
-/// y = A x for the masked screened Laplacian (fluidity.hh), x and y over all cells.
-class ScreenedLaplacian {
- public:
-  ScreenedLaplacian(const Grid& g, const std::vector<char>& material, const std::vector<double>& inv_xi2)
-      : g_(g), material_(material), inv_xi2_(inv_xi2), wx_(1.0 / (g.h * g.h)), wy_(1.0 / (g.hy * g.hy)) {}
-
-  /// Calls visit(neighbour, weight) for each material neighbour of material cell (i, j, k).
-  template <class Visit>
-  void neighbours(int i, int j, int k, Visit visit) const {
-    auto take = [&](int ii, int jj, int kk, double w) {
-      const size_t n = g_.cell(ii, jj, kk);
-      if (material_[n]) visit(n, w);
-    };
-    if (i > 0) take(i - 1, j, k, wx_);
-    if (i + 1 < g_.nx) take(i + 1, j, k, wx_);
-    if (k > 0) take(i, j, k - 1, wx_);
-    if (k + 1 < g_.nz) take(i, j, k + 1, wx_);
-    if (g_.ny > 1) {
-      take(i, g_.wrap_y(j - 1), k, wy_);
-      take(i, g_.wrap_y(j + 1), k, wy_);
-    }
+void FluiditySolver::apply(const std::vector<double>& x, std::vector<double>& y) const {
+  const size_t n = cell_.size();
+  for (size_t m = 0; m < n; ++m) {
+    const double xm = x[m];
+    double v = inv_xi2_[m] * xm;
+    for (unsigned e = first_[m]; e < first_[m + 1]; ++e) v += weight_[e] * (xm - x[neighbour_[e]]);
+    y[m] = v;
   }
-
-  double diagonal(int i, int j, int k) const {
-    double d = inv_xi2_[g_.cell(i, j, k)];
-    neighbours(i, j, k, [&](size_t, double w) { d += w; });
-    return d;
-  }
-
-  void apply(const std::vector<double>& x, std::vector<double>& y) const {
-    for (int k = 0; k < g_.nz; ++k)
-      for (int j = 0; j < g_.ny; ++j)
-        for (int i = 0; i < g_.nx; ++i) {
-          const size_t c = g_.cell(i, j, k);
-          if (!material_[c]) {
-            y[c] = 0.0;
-            continue;
-          }
-          double v = inv_xi2_[c] * x[c];
-          neighbours(i, j, k, [&](size_t n, double w) { v += w * (x[c] - x[n]); });
-          y[c] = v;
-        }
-  }
-
- private:
-  const Grid& g_;
-  const std::vector<char>& material_;
-  const std::vector<double>& inv_xi2_;
-  double wx_, wy_;
-};
-
-double dot(const std::vector<double>& a, const std::vector<double>& b) {
-  double s = 0;
-  for (size_t c = 0; c < a.size(); ++c) s += a[c] * b[c];
-  return s;
 }
 
-}  // namespace
-
-FluiditySolveReport solve_fluidity(const Grid& g, const std::vector<char>& material, const std::vector<double>& g_loc,
-                                   const std::vector<double>& inv_xi2, double tolerance, int max_iterations,
-                                   std::vector<double>& x) {
+FluiditySolveReport FluiditySolver::solve(const Grid& g, const std::vector<char>& material,
+                                          const std::vector<double>& g_loc, const std::vector<double>& inv_xi2,
+                                          double tolerance, int max_iterations, std::vector<double>& fluidity) {
   const size_t cells = g.cells();
-  const ScreenedLaplacian op(g, material, inv_xi2);
-  std::vector<double> rhs(cells, 0.0), inv_diag(cells, 0.0);
-  for (int k = 0; k < g.nz; ++k)
-    for (int j = 0; j < g.ny; ++j)
-      for (int i = 0; i < g.nx; ++i) {
-        const size_t c = g.cell(i, j, k);
-        if (!material[c]) {
-          x[c] = 0.0;
-          continue;
-        }
-        rhs[c] = inv_xi2[c] * g_loc[c];
-        inv_diag[c] = 1.0 / op.diagonal(i, j, k);
-      }
+  // Compact index of every material cell (cells outside: none), then the system.
+  std::vector<unsigned>& index = compact_;
+  cell_.clear();
+  index.assign(cells, 0);
+  for (size_t c = 0; c < cells; ++c)
+    if (material[c]) {
+      index[c] = unsigned(cell_.size());
+      cell_.push_back(c);
+    } else {
+      fluidity[c] = 0.0;
+    }
+  const size_t n = cell_.size();
+  const double wx = 1.0 / (g.h * g.h), wy = 1.0 / (g.hy * g.hy);
+  neighbour_.clear();
+  weight_.clear();
+  first_.resize(n + 1);
+  for (size_t m = 0; m < n; ++m) {
+    const size_t c = cell_[m];
+    const int i = int(c % g.nx), j = int((c / g.nx) % g.ny), k = int(c / (size_t(g.nx) * g.ny));
+    first_[m] = unsigned(neighbour_.size());
+    auto take = [&](int ii, int jj, int kk, double w) {
+      const size_t nb = g.cell(ii, jj, kk);
+      if (!material[nb]) return;
+      neighbour_.push_back(index[nb]);
+      weight_.push_back(w);
+    };
+    if (i > 0) take(i - 1, j, k, wx);
+    if (i + 1 < g.nx) take(i + 1, j, k, wx);
+    if (k > 0) take(i, j, k - 1, wx);
+    if (k + 1 < g.nz) take(i, j, k + 1, wx);
+    if (g.ny > 1) {
+      take(i, g.wrap_y(j - 1), k, wy);
+      take(i, g.wrap_y(j + 1), k, wy);
+    }
+  }
+  first_[n] = unsigned(neighbour_.size());
+  inv_xi2_.resize(n);
+  inv_diag_.resize(n);
+  rhs_.resize(n);
+  x_.resize(n);
+  r_.resize(n);
+  z_.resize(n);
+  p_.resize(n);
+  q_.resize(n);
+  double rhs_dot = 0;
+  for (size_t m = 0; m < n; ++m) {
+    const size_t c = cell_[m];
+    inv_xi2_[m] = inv_xi2[c];
+    double d = inv_xi2[c];
+    for (unsigned e = first_[m]; e < first_[m + 1]; ++e) d += weight_[e];
+    inv_diag_[m] = 1.0 / d;
+    rhs_[m] = inv_xi2[c] * g_loc[c];
+    rhs_dot += rhs_[m] * rhs_[m];
+    x_[m] = fluidity[c];
+  }
   FluiditySolveReport report;
-  const double rhs_norm = std::sqrt(dot(rhs, rhs));
+  const double rhs_norm = std::sqrt(rhs_dot);
   if (rhs_norm == 0.0) {  // the SPD system's only solution is g = 0
-    std::fill(x.begin(), x.end(), 0.0);
+    std::fill(fluidity.begin(), fluidity.end(), 0.0);
     return report;
   }
   // Preconditioned conjugate gradients (Jacobi preconditioner).
-  std::vector<double> r(cells), z(cells), p(cells), q(cells);
-  op.apply(x, q);
-  for (size_t c = 0; c < cells; ++c) r[c] = rhs[c] - q[c];
-  double r_norm = std::sqrt(dot(r, r));
-  for (size_t c = 0; c < cells; ++c) z[c] = inv_diag[c] * r[c];
-  p = z;
-  double rz = dot(r, z);
+  apply(x_, q_);
+  double rr = 0, rz = 0;
+  for (size_t m = 0; m < n; ++m) {
+    r_[m] = rhs_[m] - q_[m];
+    rr += r_[m] * r_[m];
+  }
+  double r_norm = std::sqrt(rr);
+  for (size_t m = 0; m < n; ++m) {
+    z_[m] = inv_diag_[m] * r_[m];
+    p_[m] = z_[m];
+    rz += r_[m] * z_[m];
+  }
   while (r_norm > tolerance * rhs_norm && report.iterations < max_iterations) {
-    op.apply(p, q);
-    const double alpha = rz / dot(p, q);
-    for (size_t c = 0; c < cells; ++c) {
-      x[c] += alpha * p[c];
-      r[c] -= alpha * q[c];
+    apply(p_, q_);
+    double pq = 0;
+    for (size_t m = 0; m < n; ++m) pq += p_[m] * q_[m];
+    const double alpha = rz / pq;
+    rr = 0;
+    double rz_next = 0;
+    for (size_t m = 0; m < n; ++m) {
+      x_[m] += alpha * p_[m];
+      r_[m] -= alpha * q_[m];
+      rr += r_[m] * r_[m];
+      z_[m] = inv_diag_[m] * r_[m];
+      rz_next += r_[m] * z_[m];
     }
-    r_norm = std::sqrt(dot(r, r));
+    r_norm = std::sqrt(rr);
     ++report.iterations;
-    for (size_t c = 0; c < cells; ++c) z[c] = inv_diag[c] * r[c];
-    const double rz_next = dot(r, z);
     const double beta = rz_next / rz;
     rz = rz_next;
-    for (size_t c = 0; c < cells; ++c) p[c] = z[c] + beta * p[c];
+    for (size_t m = 0; m < n; ++m) p_[m] = z_[m] + beta * p_[m];
   }
+  for (size_t m = 0; m < n; ++m) fluidity[cell_[m]] = x_[m];
   report.residual = r_norm / rhs_norm;
   return report;
+}
+
+FluiditySolveReport solve_fluidity(const Grid& g, const std::vector<char>& material, const std::vector<double>& g_loc,
+                                   const std::vector<double>& inv_xi2, double tolerance, int max_iterations,
+                                   std::vector<double>& fluidity) {
+  FluiditySolver solver;
+  return solver.solve(g, material, g_loc, inv_xi2, tolerance, max_iterations, fluidity);
 }
 
 }  // namespace granflow

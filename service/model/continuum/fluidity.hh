@@ -48,10 +48,37 @@ struct FluiditySolveReport {
   double residual = 0;    ///< final |r| / |rhs| (0 when the right-hand side is 0)
 };
 
-/// Solves the screened Poisson problem above on the cells with
-/// material[c] != 0; `fluidity` holds the warm start on entry and the solution
-/// on return (cells outside the material are set to 0). Stops at relative
-/// residual `tolerance` or after `max_iterations`.
+/// Solves the screened Poisson problem above: the system of one step's
+/// material cells, held compactly (the material cells in cell order, each
+/// with its material neighbours in the order -x, +x, -z, +z, -y, +y), and the
+/// CG vectors, reused from step to step so a solve allocates nothing once the
+/// material has reached its largest extent. Same bits as a solve over all
+/// cells: the sums visit the material cells in cell order, and the cells
+/// outside contribute exact zeros.
+class FluiditySolver {
+ public:
+  /// Solves on the cells with material[c] != 0; `fluidity` holds the warm
+  /// start on entry and the solution on return (cells outside the material
+  /// are set to 0). Stops at relative residual `tolerance` or after
+  /// `max_iterations`.
+  FluiditySolveReport solve(const Grid& grid, const std::vector<char>& material, const std::vector<double>& g_loc,
+                            const std::vector<double>& inv_xi2, double tolerance, int max_iterations,
+                            std::vector<double>& fluidity);
+
+ private:
+  /// y = A x over the material cells (compact indices).
+  void apply(const std::vector<double>& x, std::vector<double>& y) const;
+
+  std::vector<unsigned> compact_;     ///< per grid cell: its compact index (material cells)
+  std::vector<size_t> cell_;          ///< grid cell of each material cell
+  std::vector<unsigned> first_;       ///< neighbours of material cell m: first_[m] .. first_[m + 1]
+  std::vector<unsigned> neighbour_;   ///< compact index of a material neighbour
+  std::vector<double> weight_;        ///< its weight 1 / h^2, 1/d^2
+  std::vector<double> inv_xi2_;       ///< 1 / xi^2 of each material cell, 1/d^2
+  std::vector<double> inv_diag_, rhs_, x_, r_, z_, p_, q_;  ///< per material cell
+};
+
+/// FluiditySolver::solve with a solver of its own (tests, one-off solves).
 FluiditySolveReport solve_fluidity(const Grid& grid, const std::vector<char>& material,
                                    const std::vector<double>& g_loc, const std::vector<double>& inv_xi2,
                                    double tolerance, int max_iterations, std::vector<double>& fluidity);

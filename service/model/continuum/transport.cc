@@ -7,7 +7,13 @@
 namespace granflow {
 
 std::vector<double> cell_velocities(const Grid& g, const std::vector<double>& node_velocity) {
-  std::vector<double> out(3 * g.cells());
+  std::vector<double> out;
+  cell_velocities(g, node_velocity, out);
+  return out;
+}
+
+void cell_velocities(const Grid& g, const std::vector<double>& node_velocity, std::vector<double>& out) {
+  out.resize(3 * g.cells());
   for (int k = 0; k < g.nz; ++k)
     for (int j = 0; j < g.ny; ++j)
       for (int i = 0; i < g.nx; ++i) {
@@ -17,29 +23,28 @@ std::vector<double> cell_velocities(const Grid& g, const std::vector<double>& no
         out[3 * c + 1] = u.y();
         out[3 * c + 2] = u.z();
       }
-  return out;
 }
 
 void advect_upwind(const Grid& g, const std::vector<double>& cell_velocity, double dt, int components,
-                   std::vector<double>& field, const std::function<bool(size_t)>& active) {
-  const std::vector<double> old = field;
+                   std::vector<double>& field, const std::vector<char>* active_cells, std::vector<double>& old) {
+  old = field;
   const int n = components;
+  const char* active = active_cells ? active_cells->data() : nullptr;
+  auto is_active = [active](size_t c) { return !active || active[c]; };
   for (int k = 0; k < g.nz; ++k)
-    for (int j = 0; j < g.ny; ++j)
+    for (int j = 0; j < g.ny; ++j) {
+      const size_t row = g.cell(0, j, k);
+      // The rows beside in y (periodic) and z (none beyond the base or the top).
+      const size_t y_minus = g.cell(0, g.wrap_y(j - 1), k), y_plus = g.cell(0, g.wrap_y(j + 1), k);
       for (int i = 0; i < g.nx; ++i) {
-        const size_t c = g.cell(i, j, k);
-        if (!active(c)) continue;
+        const size_t c = row + i;
+        if (!is_active(c)) continue;
         // Upwind neighbour along each axis, or the cell itself where there is none.
-        auto upwind = [&](double u, int di, int dj, int dk) -> size_t {
-          const int s = u > 0 ? -1 : 1;
-          const int ii = i + s * di, jj = j + s * dj, kk = k + s * dk;
-          if (ii < 0 || ii >= g.nx || kk < 0 || kk >= g.nz) return c;
-          const size_t m = g.cell(ii, g.wrap_y(jj), kk);
-          return active(m) ? m : c;
-        };
+        auto take = [&](bool inside, size_t m) { return inside && is_active(m) ? m : c; };
         const double ux = cell_velocity[3 * c], uy = cell_velocity[3 * c + 1], uz = cell_velocity[3 * c + 2];
-        const size_t mx = upwind(ux, 1, 0, 0), mz = upwind(uz, 0, 0, 1);
-        const size_t my = g.ny > 1 ? upwind(uy, 0, 1, 0) : c;
+        const size_t mx = ux > 0 ? take(i > 0, c - 1) : take(i + 1 < g.nx, c + 1);
+        const size_t mz = uz > 0 ? take(k > 0, c - size_t(g.nx) * g.ny) : take(k + 1 < g.nz, c + size_t(g.nx) * g.ny);
+        const size_t my = g.ny > 1 ? (uy > 0 ? take(true, y_minus + i) : take(true, y_plus + i)) : c;
         for (int q = 0; q < n; ++q) {
           const double v = old[n * c + q];
           // u dq/dx upwind = |u| (q_c - q_upwind) / h
@@ -48,11 +53,13 @@ void advect_upwind(const Grid& g, const std::vector<double>& cell_velocity, doub
           field[n * c + q] = v - dt * rate;
         }
       }
+    }
 }
 
 PhiTransportResult advect_phi(const Grid& g, const std::vector<double>& node_velocity, const PhiTransportInput& in,
-                              std::vector<double>& phi) {
-  const std::vector<double> old = phi;
+                              std::vector<double>& phi, PhiTransportScratch& scratch) {
+  scratch.old = phi;
+  const std::vector<double>& old = scratch.old;
   auto node_u = [&](int i, int j, int k, int comp) { return node_velocity[3 * g.node(i, j, k) + comp]; };
   // Face-normal velocity: mean of the 4 nodes of the face.
   auto ux_face = [&](int i, int j, int k) {  // x-face at x = i h of cell row (j, k)
@@ -73,7 +80,8 @@ PhiTransportResult advect_phi(const Grid& g, const std::vector<double>& node_vel
   double& discharged = result.discharged;
   PhiClampTally& clamps = result.clamps;
   // Net outflow of solid volume from each cell, accumulated face by face, d^3.
-  std::vector<double> outflow(g.cells(), 0.0);
+  std::vector<double>& outflow = scratch.outflow;
+  outflow.assign(g.cells(), 0.0);
   auto flux = [&](size_t low, size_t high, double u, double area) {
     if (in.plate_before[low] >= 1.0 || in.plate_before[high] >= 1.0) return;  // a face of the solid plate
     const double upwind = u > 0 ? old[low] : old[high];
@@ -105,7 +113,8 @@ PhiTransportResult advect_phi(const Grid& g, const std::vector<double>& node_vel
   // Solid volume per cell after the fluxes, in units of V. Where the plate
   // squeezes a cell faster than the fluxes empty it (it closes the cell, or
   // packs it past phi_max), the excess moves to the cell above.
-  std::vector<double> solid(g.cells());
+  std::vector<double>& solid = scratch.solid;
+  solid.resize(g.cells());
   for (size_t c = 0; c < g.cells(); ++c) solid[c] = old[c] * in.fill_before[c] - outflow[c] / volume;
   for (int k = 0; k < g.nz; ++k)
     for (int j = 0; j < g.ny; ++j)

@@ -15,13 +15,16 @@ namespace granflow {
 
 /// Velocity at every cell centre, from the node velocities (3 per cell).
 std::vector<double> cell_velocities(const Grid& g, const std::vector<double>& node_velocity);
+/// The same into `out` (resized to 3 per cell).
+void cell_velocities(const Grid& g, const std::vector<double>& node_velocity, std::vector<double>& out);
 
 /// Upwind advection of a cell field with `components` values per cell over dt,
-/// using the old field for the differences. Only cells where active(c) is true
-/// change; a neighbour that is outside the grid or not active counts as equal
-/// to the cell (no gradient across it).
+/// using the old field (copied into `old`, the caller's scratch) for the
+/// differences. Only cells where active[c] != 0 change (every cell when
+/// `active` is null); a neighbour that is outside the grid or not active
+/// counts as equal to the cell (no gradient across it).
 void advect_upwind(const Grid& g, const std::vector<double>& cell_velocity, double dt, int components,
-                   std::vector<double>& field, const std::function<bool(size_t)>& active);
+                   std::vector<double>& field, const std::vector<char>* active, std::vector<double>& old);
 
 /// What advect_phi needs besides the velocity: per cell, before and after
 /// this step's level-set advection and plate move.
@@ -55,7 +58,11 @@ struct PhiTransportResult {
 /// the base, d^3 (mass = rho_s times it), and what the bounds removed or added:
 /// excess above phi_max in the top row, solid left in a cell whose fill went
 /// to 0, and the floor at 0.
+/// `scratch` holds the per-cell work arrays between calls (no allocation per step).
+struct PhiTransportScratch {
+  std::vector<double> old, outflow, solid;  ///< phi before, net outflow (d^3), solid after (units of V)
+};
 PhiTransportResult advect_phi(const Grid& g, const std::vector<double>& node_velocity, const PhiTransportInput& input,
-                  std::vector<double>& phi);
+                              std::vector<double>& phi, PhiTransportScratch& scratch);
 
 }  // namespace granflow
