@@ -295,21 +295,31 @@ void ContinuumSolver::damp_hourglass() {
           const double share = kSolidDensity * state_.phi[c] * state_.fill[c] * volume / 8.0;
           if (share <= 0) continue;
           const auto corners = cell_corners(g, i, j, k);
-          const CornerVelocities u = gather_corners(g, state_.velocity, i, j, k);
-          Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-          for (const auto& v : u) mean += v;
-          mean /= 8.0;
-          const Eigen::Matrix3d L = velocity_gradient(g, u);
-          // L times the corner offset (+-h/2, +-hy/2, +-h/2), by column.
-          const Eigen::Vector3d lx = 0.5 * g.h * L.col(0), ly = 0.5 * g.hy * L.col(1), lz = 0.5 * g.h * L.col(2);
+          double u[8][3], mean[3] = {0.0, 0.0, 0.0}, dx[3] = {0.0, 0.0, 0.0}, dy[3] = {0.0, 0.0, 0.0},
+                          dz[3] = {0.0, 0.0, 0.0};
+          for (int corner = 0; corner < 8; ++corner)
+            for (int q = 0; q < 3; ++q) {
+              const double v = u[corner][q] = state_.velocity[3 * corners[corner] + q];
+              mean[q] += v;
+              (corner & 1 ? dx[q] += v : dx[q] -= v);
+              (corner & 2 ? dy[q] += v : dy[q] -= v);
+              (corner & 4 ? dz[q] += v : dz[q] -= v);
+            }
+          // L times the corner offset (+-h/2, +-hy/2, +-h/2), by column: (h/2) (d/(4h)).
+          double lx[3], ly[3], lz[3];
+          for (int q = 0; q < 3; ++q) {
+            mean[q] /= 8.0;
+            lx[q] = 0.5 * g.h * (dx[q] / (4.0 * g.h));
+            ly[q] = 0.5 * g.hy * (dy[q] / (4.0 * g.hy));
+            lz[q] = 0.5 * g.h * (dz[q] / (4.0 * g.h));
+          }
           for (int corner = 0; corner < 8; ++corner) {
-            const Eigen::Vector3d linear =
-                mean + (corner & 1 ? lx : -lx) + (corner & 2 ? ly : -ly) + (corner & 4 ? lz : -lz);
-            const Eigen::Vector3d r = share * (u[corner] - linear);
             double* d = &delta[3 * corners[corner]];
-            d[0] += r.x();
-            d[1] += r.y();
-            d[2] += r.z();
+            for (int q = 0; q < 3; ++q) {
+              const double linear = mean[q] + (corner & 1 ? lx[q] : -lx[q]) + (corner & 2 ? ly[q] : -ly[q]) +
+                                    (corner & 4 ? lz[q] : -lz[q]);
+              d[q] += share * (u[corner][q] - linear);
+            }
           }
         }
     for (size_t n = 0; n < g.nodes(); ++n) {
