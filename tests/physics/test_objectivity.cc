@@ -11,9 +11,15 @@
 //  - the angle converges to the exact omega t at second order in dt (the
 //    phase error of the Cayley transform, (omega dt)^3 / 12 per step).
 // In plane strain (1 y layer) and in 3D (3 y layers).
+// And the closed forms of the stress kernel (stress_update.hh) against the
+// matrix algebra they replace: the Cayley increment against Eigen's
+// (I - A)^-1 (I + A) to 1e-15, and the symmetric-component elastic trial
+// against Q sigma Q^T + the elastic increment and the Eigen shear rate.
 #include <gtest/gtest.h>
 
+#include <Eigen/Dense>
 #include <cmath>
+#include <random>
 
 #include "model/continuum/yield_law.hh"
 #include "scenes.hh"
@@ -112,6 +118,63 @@ TEST(Objectivity, RotationConvergesAtSecondOrder) {
   EXPECT_NEAR(order1, 2.0, 0.05);
   EXPECT_NEAR(order2, 2.0, 0.05);
   EXPECT_LT(finer, 1e-3);
+}
+
+/// Random velocity gradients, some with large spins (|dt W / 2| up to ~1).
+std::vector<Eigen::Matrix3d> random_gradients(int count, double scale) {
+  std::mt19937_64 rng(20261217);
+  std::uniform_real_distribution<double> uniform(-1.0, 1.0);
+  std::vector<Eigen::Matrix3d> out;
+  for (int n = 0; n < count; ++n) {
+    Eigen::Matrix3d L;
+    for (int q = 0; q < 9; ++q) L(q / 3, q % 3) = scale * (n % 4 == 0 ? 30.0 : 1.0) * uniform(rng);
+    out.push_back(L);
+  }
+  return out;
+}
+
+TEST(Objectivity, ClosedFormRotationEqualsTheInverse) {
+  const Eigen::Matrix3d I = Eigen::Matrix3d::Identity();
+  double worst = 0, worst_orthogonality = 0;
+  for (const Eigen::Matrix3d& L : random_gradients(2000, 1.0))
+    for (double dt : {1e-3, 0.0131, 0.07}) {
+      const Eigen::Matrix3d W = 0.5 * (L - L.transpose());
+      const Eigen::Matrix3d inverse_form = (I - 0.5 * dt * W).inverse() * (I + 0.5 * dt * W);
+      const Eigen::Matrix3d Q = hughes_winget_rotation(L, dt);
+      worst = std::max(worst, (Q - inverse_form).cwiseAbs().maxCoeff());
+      worst_orthogonality = std::max(worst_orthogonality, (Q * Q.transpose() - I).cwiseAbs().maxCoeff());
+    }
+  std::printf("closed-form Q against the inverse: %.3g; |Q Q^T - I| %.3g\n", worst, worst_orthogonality);
+  EXPECT_LE(worst, 1e-15);
+  EXPECT_LE(worst_orthogonality, 1e-15);
+}
+
+TEST(Objectivity, SymmetricElasticTrialEqualsTheMatrixForm) {
+  const ElasticModuli moduli{2000.0, 1000.0};
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> uniform(-50.0, 50.0);
+  double worst_stress = 0, worst_rate = 0;
+  for (const Eigen::Matrix3d& L : random_gradients(1000, 0.5)) {
+    SymTensor s;
+    for (double& v : s) v = uniform(rng);
+    Eigen::Matrix3d sigma;
+    sigma << s[0], s[5], s[4], s[5], s[1], s[3], s[4], s[3], s[2];
+    const double dt = 0.0131;
+    double l[9];
+    for (int q = 0; q < 9; ++q) l[q] = L(q / 3, q % 3);
+    const ElasticTrial e = elastic_trial(s, l, dt, moduli);
+    const Eigen::Matrix3d rotated = rotate_objectively(sigma, L, dt), trial = rotated + elastic_increment(L, dt, moduli);
+    const int row[6] = {0, 1, 2, 1, 0, 0}, col[6] = {0, 1, 2, 2, 2, 1};
+    for (int q = 0; q < 6; ++q) {
+      worst_stress = std::max(worst_stress, std::abs(e.rotated[q] - rotated(row[q], col[q])) / 50.0);
+      worst_stress = std::max(worst_stress, std::abs(e.trial[q] - trial(row[q], col[q])) / 50.0);
+    }
+    worst_rate = std::max(worst_rate, std::abs(e.shear_rate - shear_rate(L)) / shear_rate(L));
+  }
+  std::printf("symmetric trial against the matrix form: stress %.3g (relative to 50), shear rate %.3g\n", worst_stress,
+              worst_rate);
+  EXPECT_LE(worst_stress, 1e-14);
+  EXPECT_LE(worst_rate, 1e-14);
 }
 
 }  // namespace

@@ -6,10 +6,13 @@
 //   mu_y(phi) = clamp(0.40 + 4 (phi - 0.60), 0.05, 1.0)
 //   mu(I)     = mu_y + (mu_2 - mu_y) / (I_0 / I + 1),  mu_2 = 0.9, I_0 = 0.3,
 //   I = gamma_dot d / sqrt(p / rho_s),  rho_s = 6 / pi.
+// And the radial return on symmetric components (what the solver runs) against
+// the matrix form, on random stresses: elastic, plastic and disconnected alike.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
+#include <random>
 
 #include "model/continuum/yield_law.hh"
 #include "scenes.hh"
@@ -76,6 +79,33 @@ TEST(PlasticShear, RateDependentFrictionFollowsMuOfI) {
   // At I = I_0 the friction is halfway between mu_y and mu_2 (0.65).
   const ShearResult at_i0 = shear_patch(0.5, 0.6, rate_at_i0, true);
   EXPECT_NEAR(at_i0.tau_bar / at_i0.p, 0.65, 1e-6);
+}
+
+TEST(PlasticShear, SymmetricReturnEqualsTheMatrixForm) {
+  YieldParams params;
+  params.rate_dependent = true;
+  const YieldLaw law(params);
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> uniform(-1.0, 1.0), phi(0.5, 0.7);
+  double worst = 0;
+  int outcomes[3] = {0, 0, 0};
+  for (int n = 0; n < 3000; ++n) {
+    SymTensor s;
+    const double p = 20.0 * uniform(rng) + 5.0;  // some tensile (p < 0): disconnected
+    for (int q = 0; q < 6; ++q) s[q] = (q < 3 ? -p : 0.0) + 10.0 * uniform(rng);
+    Eigen::Matrix3d m;
+    m << s[0], s[5], s[4], s[5], s[1], s[3], s[4], s[3], s[2];
+    const double packing = phi(rng), rate = 0.2 * (uniform(rng) + 1.0);
+    const YieldOutcome a = law.return_to_yield(s, packing, rate), b = law.return_to_yield(m, packing, rate);
+    EXPECT_EQ(int(a), int(b)) << "stress " << n;
+    ++outcomes[int(a)];
+    const int row[6] = {0, 1, 2, 1, 0, 0}, col[6] = {0, 1, 2, 2, 2, 1};
+    for (int q = 0; q < 6; ++q) worst = std::max(worst, std::abs(s[q] - m(row[q], col[q])) / 30.0);
+  }
+  std::printf("symmetric return against the matrix form: %.3g (relative to 30); elastic %d plastic %d disconnected %d\n",
+              worst, outcomes[0], outcomes[1], outcomes[2]);
+  EXPECT_LE(worst, 1e-14);
+  for (int o : outcomes) EXPECT_GT(o, 100);
 }
 
 }  // namespace

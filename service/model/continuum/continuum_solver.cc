@@ -400,17 +400,19 @@ void ContinuumSolver::trial_stress(bool frozen) {
       for (int i = 0; i < g.nx; ++i) {
         const size_t c = g.cell(i, j, k);
         if (!stress_cell_[c]) continue;
-        const Eigen::Matrix3d L = velocity_gradient(g, state_.velocity, i, j, k);
-        const Eigen::Matrix3d rotated = rotate_objectively(stress_matrix(state_.stress, c), L, dt);
-        const Eigen::Matrix3d trial = rotated + elastic_increment(L, dt, moduli_);
-        rotated_[c] = rotated;
-        trial_[c] = trial;
-        trial_rate_[c] = shear_rate(L);
-        const double p = pressure(trial);
+        double L[9];
+        velocity_gradient(g, state_.velocity, i, j, k, L);
+        SymTensor old;
+        std::copy_n(&state_.stress[6 * c], 6, old.begin());
+        const ElasticTrial e = elastic_trial(old, L, dt, moduli_);
+        rotated_[c] = e.rotated;
+        trial_[c] = e.trial;
+        trial_rate_[c] = e.shear_rate;
+        const double p = pressure(e.trial);
         trial_material_[c] = p > 0.0;
         if (nonlocal_ && p > 0.0) {
           // mu_s is the yield law's mu_y(phi): the packing the particles feed back sets it.
-          const LocalFluidity local = local_fluidity(scene_.nonlocal, shear_stress(trial) / p,
+          const LocalFluidity local = local_fluidity(scene_.nonlocal, shear_stress(e.trial) / p,
                                                      yield_.mu_y(state_.phi[c]), p, moduli_.shear, dt);
           g_loc_[c] = local.g_loc;
           inv_xi2_[c] = local.inv_xi2;
@@ -427,26 +429,31 @@ void ContinuumSolver::update_fluidity() {
 void ContinuumSolver::plastic_update() {
   const Grid& g = grid_;
   const double dt = state_.dt;
-  const double damping_time = scene_.numerics.elastic_damping * g.h / wave_speed_;
-  const Eigen::Matrix3d identity = Eigen::Matrix3d::Identity();
+  const double damping_time = scene_.numerics.elastic_damping * g.h / wave_speed_, damping = damping_time / dt;
   for (size_t c = 0; c < g.cells(); ++c) {
+    double* stress = &state_.stress[6 * c];
+    double* viscous = &state_.viscous_stress[6 * c];
     if (!stress_cell_[c]) {
-      std::fill_n(&state_.stress[6 * c], 6, 0.0);
-      std::fill_n(&state_.viscous_stress[6 * c], 6, 0.0);
+      std::fill_n(stress, 6, 0.0);
+      std::fill_n(viscous, 6, 0.0);
       continue;
     }
-    Eigen::Matrix3d sigma = trial_[c];
+    SymTensor sigma = trial_[c];
     if (!nonlocal_) {
       yield_.return_to_yield(sigma, state_.phi[c], trial_rate_[c]);
     } else if (!trial_material_[c]) {
-      sigma.setZero();  // no tension
+      sigma.fill(0.0);  // no tension
     } else {
-      // Plastic shear rate g mu, implicit in tau: tau = tau_tr p / (p + G dt g).
+      // Plastic shear rate g mu, implicit in tau: tau = tau_tr p / (p + G dt g), the deviator scaled.
       const double p = pressure(sigma), fluidity = std::max(state_.fluidity[c], 0.0);
-      sigma = (sigma + p * identity) * (p / (p + moduli_.shear * dt * fluidity)) - p * identity;
+      const double scale = p / (p + moduli_.shear * dt * fluidity);
+      for (int q = 0; q < 3; ++q) sigma[q] = (sigma[q] + p) * scale - p;
+      for (int q = 3; q < 6; ++q) sigma[q] *= scale;
     }
-    store_stress(state_.stress, c, sigma);
-    store_stress(state_.viscous_stress, c, (damping_time / dt) * (sigma - rotated_[c]));
+    for (int q = 0; q < 6; ++q) {
+      stress[q] = sigma[q];
+      viscous[q] = damping * (sigma[q] - rotated_[c][q]);
+    }
   }
 }
 

@@ -187,8 +187,8 @@ class ContinuumSolver {
   PhiTransportScratch phi_scratch_;
   bool nonlocal_ = false;              ///< material.rheology == "nonlocal"
   // Scratch of one stress update, per cell (trial_stress -> plastic_update):
-  std::vector<Eigen::Matrix3d> rotated_;  ///< old stress after the objective rotation, m g / d^2
-  std::vector<Eigen::Matrix3d> trial_;    ///< elastic trial stress, m g / d^2
+  std::vector<SymTensor> rotated_;  ///< old stress after the objective rotation, m g / d^2
+  std::vector<SymTensor> trial_;    ///< elastic trial stress, m g / d^2
   std::vector<double> trial_rate_;     ///< shear rate gamma_dot of the cell's L, 1/tau (mu(I))
   std::vector<char> trial_material_;   ///< carries stress with trial p > 0 (nonlocal: the fluidity domain)
   std::vector<double> g_loc_;          ///< local fluidity, 1/tau (nonlocal)

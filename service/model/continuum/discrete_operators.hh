@@ -33,6 +33,10 @@ Eigen::Matrix3d velocity_gradient(const Grid& g, const CornerVelocities& u);
 /// Velocity gradient L_ab = du_a/dx_b at the centre of cell (i, j, k), 1/tau.
 Eigen::Matrix3d velocity_gradient(const Grid& g, const std::vector<double>& velocity, int i, int j, int k);
 
+/// Velocity gradient at the centre of cell (i, j, k), row-major: L[3 a + b] =
+/// du_a/dx_b, 1/tau (the same sums as the Eigen form, in the same order).
+void velocity_gradient(const Grid& g, const std::vector<double>& velocity, int i, int j, int k, double L[9]);
+
 /// Velocity at the centre of cell (i, j, k): mean of the corner nodes.
 Eigen::Vector3d cell_centre_velocity(const Grid& g, const std::vector<double>& velocity, int i, int j, int k);
 
@@ -84,6 +88,25 @@ inline Eigen::Matrix3d velocity_gradient(const Grid& g, const CornerVelocities& 
 
 inline Eigen::Matrix3d velocity_gradient(const Grid& g, const std::vector<double>& velocity, int i, int j, int k) {
   return velocity_gradient(g, gather_corners(g, velocity, i, j, k));
+}
+
+inline void velocity_gradient(const Grid& g, const std::vector<double>& velocity, int i, int j, int k, double L[9]) {
+  const auto n = cell_corners(g, i, j, k);
+  double dx[3] = {0.0, 0.0, 0.0}, dy[3] = {0.0, 0.0, 0.0}, dz[3] = {0.0, 0.0, 0.0};
+  for (int corner = 0; corner < 8; ++corner) {
+    const double* u = &velocity[3 * n[corner]];
+    for (int a = 0; a < 3; ++a) {
+      (corner & 1 ? dx[a] += u[a] : dx[a] -= u[a]);
+      (corner & 2 ? dy[a] += u[a] : dy[a] -= u[a]);
+      (corner & 4 ? dz[a] += u[a] : dz[a] -= u[a]);
+    }
+  }
+  const double wx = 4.0 * g.h, wy = 4.0 * g.hy;
+  for (int a = 0; a < 3; ++a) {
+    L[3 * a] = dx[a] / wx;
+    L[3 * a + 1] = dy[a] / wy;
+    L[3 * a + 2] = dz[a] / wx;
+  }
 }
 
 inline Eigen::Vector3d cell_centre_velocity(const Grid& g, const std::vector<double>& velocity, int i, int j, int k) {

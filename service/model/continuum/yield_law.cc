@@ -12,6 +12,13 @@ double shear_stress(const Eigen::Matrix3d& sigma) {
   return std::sqrt(0.5 * s.cwiseProduct(s).sum());
 }
 
+double pressure(const SymTensor& s) { return -(s[0] + s[1] + s[2]) / 3.0; }
+
+double shear_stress(const SymTensor& s) {
+  const double p = pressure(s), d0 = s[0] + p, d1 = s[1] + p, d2 = s[2] + p;
+  return std::sqrt(0.5 * (d0 * d0 + d1 * d1 + d2 * d2 + 2.0 * (s[3] * s[3] + s[4] * s[4] + s[5] * s[5])));
+}
+
 double YieldLaw::mu_y(double phi) const {
   return std::clamp(params_.mu_0 + params_.beta * (phi - params_.phi_0), params_.mu_min, params_.mu_max);
 }
@@ -37,6 +44,21 @@ YieldOutcome YieldLaw::return_to_yield(Eigen::Matrix3d& sigma, double phi, doubl
   const double limit = mu(phi, shear_rate, p) * p;
   if (tau_bar <= limit) return YieldOutcome::elastic;
   sigma = s * (limit / tau_bar) - p * identity;
+  return YieldOutcome::plastic;
+}
+
+YieldOutcome YieldLaw::return_to_yield(SymTensor& sigma, double phi, double shear_rate) const {
+  const double p = pressure(sigma);
+  if (p <= 0.0 || phi < params_.phi_sep) {
+    sigma.fill(0.0);
+    return YieldOutcome::disconnected;
+  }
+  const double tau_bar = shear_stress(sigma), limit = mu(phi, shear_rate, p) * p;
+  if (tau_bar <= limit) return YieldOutcome::elastic;
+  // Deviator scaled back: s -> s limit / tau_bar, the pressure kept.
+  const double scale = limit / tau_bar;
+  for (int q = 0; q < 3; ++q) sigma[q] = (sigma[q] + p) * scale - p;
+  for (int q = 3; q < 6; ++q) sigma[q] *= scale;
   return YieldOutcome::plastic;
 }
 

@@ -10,6 +10,7 @@
 
 #include <Eigen/Core>
 
+#include "model/continuum/stress_update.hh"
 #include "model/scene.hh"
 
 namespace granflow {
@@ -34,6 +35,8 @@ class YieldLaw {
 
   /// Radial return of sigma onto the yield surface, in place (see YieldOutcome).
   YieldOutcome return_to_yield(Eigen::Matrix3d& sigma, double phi, double shear_rate) const;
+  /// The same on symmetric components (xx yy zz yz xz xy).
+  YieldOutcome return_to_yield(SymTensor& sigma, double phi, double shear_rate) const;
 
   const YieldParams& params() const { return params_; }
 
@@ -45,5 +48,8 @@ class YieldLaw {
 double pressure(const Eigen::Matrix3d& sigma);
 /// Shear stress magnitude tau_bar = sqrt(s:s / 2) of the deviator s.
 double shear_stress(const Eigen::Matrix3d& sigma);
+/// p and tau_bar of symmetric components (xx yy zz yz xz xy).
+double pressure(const SymTensor& sigma);
+double shear_stress(const SymTensor& sigma);
 
 }  // namespace granflow
