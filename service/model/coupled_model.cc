@@ -110,6 +110,7 @@ void CoupledModel::set_threads(int threads) {
   if (threads < 1) throw ConfigError("the thread count must be at least 1");
   pool_ = threads > 1 ? std::make_unique<WorkerPool>(threads) : nullptr;
   relaxation_.set_pool(pool_.get());
+  continuum_.set_pool(pool_.get());
 }
 
 void CoupledModel::advance_to(double t) {

@@ -69,7 +69,14 @@ void RunModel::step() {
 ContinuumSolver& RunModel::solver() { return coupled_ ? coupled_->continuum() : *continuum_; }
 
 void RunModel::set_threads(int threads) {
-  if (coupled_) coupled_->set_threads(threads);
+  if (coupled_) {
+    coupled_->set_threads(threads);
+    return;
+  }
+  if (threads < 1) throw ConfigError("the thread count must be at least 1");
+  continuum_->set_pool(nullptr);
+  pool_ = threads > 1 ? std::make_unique<WorkerPool>(threads) : nullptr;
+  continuum_->set_pool(pool_.get());
 }
 
 void RunModel::set_orifice_open(bool open) { solver().set_orifice_open(open); }

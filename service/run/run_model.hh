@@ -90,6 +90,7 @@ class RunModel {
  private:
   ContinuumSolver& solver();
 
+  std::unique_ptr<WorkerPool> pool_;            ///< the continuum's threads when it runs alone (null: one)
   std::unique_ptr<ContinuumSolver> continuum_;  ///< the continuum alone, or null
   std::unique_ptr<CoupledModel> coupled_;       ///< the coupled model, or null
   mutable std::vector<double> frame_phi_;       ///< frame(): phi with the empty cells at 0

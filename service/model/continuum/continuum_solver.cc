@@ -18,6 +18,8 @@ namespace {
 constexpr double kPhiMax = 0.74;
 /// Below this fill a cell's phi is not solid / fill (too noisy), d^3 / d^3.
 constexpr double kMinFillForPhi = 0.05;
+/// Cells per block of the threaded per-cell loops (a function of the grid only).
+constexpr size_t kCellBlock = 256;
 
 /// Initial packing fraction at height z: the scene's profile (piecewise linear,
 /// constant beyond its ends) or its uniform value.
@@ -395,29 +397,33 @@ void ContinuumSolver::trial_stress(bool frozen) {
     g_loc_.assign(g.cells(), 0.0);
     inv_xi2_.assign(g.cells(), 0.0);
   }
-  for (int k = 0; k < g.nz; ++k)
-    for (int j = 0; j < g.ny; ++j)
-      for (int i = 0; i < g.nx; ++i) {
-        const size_t c = g.cell(i, j, k);
-        if (!stress_cell_[c]) continue;
-        double L[9];
-        velocity_gradient(g, state_.velocity, i, j, k, L);
-        SymTensor old;
-        std::copy_n(&state_.stress[6 * c], 6, old.begin());
-        const ElasticTrial e = elastic_trial(old, L, dt, moduli_);
-        rotated_[c] = e.rotated;
-        trial_[c] = e.trial;
-        trial_rate_[c] = e.shear_rate;
-        const double p = pressure(e.trial);
-        trial_material_[c] = p > 0.0;
-        if (nonlocal_ && p > 0.0) {
-          // mu_s is the yield law's mu_y(phi): the packing the particles feed back sets it.
-          const LocalFluidity local = local_fluidity(scene_.nonlocal, shear_stress(e.trial) / p,
-                                                     yield_.mu_y(state_.phi[c]), p, moduli_.shear, dt);
-          g_loc_[c] = local.g_loc;
-          inv_xi2_[c] = local.inv_xi2;
-        }
+  for_cell_blocks([&](size_t first, size_t end) {
+    for (size_t c = first; c < end; ++c) {
+      if (!stress_cell_[c]) continue;
+      const int i = int(c % g.nx), j = int((c / g.nx) % g.ny), k = int(c / (size_t(g.nx) * g.ny));
+      double L[9];
+      velocity_gradient(g, state_.velocity, i, j, k, L);
+      SymTensor old;
+      std::copy_n(&state_.stress[6 * c], 6, old.begin());
+      const ElasticTrial e = elastic_trial(old, L, dt, moduli_);
+      rotated_[c] = e.rotated;
+      trial_[c] = e.trial;
+      trial_rate_[c] = e.shear_rate;
+      const double p = pressure(e.trial);
+      trial_material_[c] = p > 0.0;
+      if (nonlocal_ && p > 0.0) {
+        // mu_s is the yield law's mu_y(phi): the packing the particles feed back sets it.
+        const LocalFluidity local = local_fluidity(scene_.nonlocal, shear_stress(e.trial) / p,
+                                                   yield_.mu_y(state_.phi[c]), p, moduli_.shear, dt);
+        g_loc_[c] = local.g_loc;
+        inv_xi2_[c] = local.inv_xi2;
       }
+    }
+  });
+}
+
+void ContinuumSolver::for_cell_blocks(const std::function<void(size_t, size_t)>& task) {
+  for_ranges(pool_, grid_.cells(), kCellBlock, task);
 }
 
 void ContinuumSolver::update_fluidity() {
@@ -430,31 +436,33 @@ void ContinuumSolver::plastic_update() {
   const Grid& g = grid_;
   const double dt = state_.dt;
   const double damping_time = scene_.numerics.elastic_damping * g.h / wave_speed_, damping = damping_time / dt;
-  for (size_t c = 0; c < g.cells(); ++c) {
-    double* stress = &state_.stress[6 * c];
-    double* viscous = &state_.viscous_stress[6 * c];
-    if (!stress_cell_[c]) {
-      std::fill_n(stress, 6, 0.0);
-      std::fill_n(viscous, 6, 0.0);
-      continue;
+  for_cell_blocks([&](size_t first, size_t end) {
+    for (size_t c = first; c < end; ++c) {
+      double* stress = &state_.stress[6 * c];
+      double* viscous = &state_.viscous_stress[6 * c];
+      if (!stress_cell_[c]) {
+        std::fill_n(stress, 6, 0.0);
+        std::fill_n(viscous, 6, 0.0);
+        continue;
+      }
+      SymTensor sigma = trial_[c];
+      if (!nonlocal_) {
+        yield_.return_to_yield(sigma, state_.phi[c], trial_rate_[c]);
+      } else if (!trial_material_[c]) {
+        sigma.fill(0.0);  // no tension
+      } else {
+        // Plastic shear rate g mu, implicit in tau: tau = tau_tr p / (p + G dt g), the deviator scaled.
+        const double p = pressure(sigma), fluidity = std::max(state_.fluidity[c], 0.0);
+        const double scale = p / (p + moduli_.shear * dt * fluidity);
+        for (int q = 0; q < 3; ++q) sigma[q] = (sigma[q] + p) * scale - p;
+        for (int q = 3; q < 6; ++q) sigma[q] *= scale;
+      }
+      for (int q = 0; q < 6; ++q) {
+        stress[q] = sigma[q];
+        viscous[q] = damping * (sigma[q] - rotated_[c][q]);
+      }
     }
-    SymTensor sigma = trial_[c];
-    if (!nonlocal_) {
-      yield_.return_to_yield(sigma, state_.phi[c], trial_rate_[c]);
-    } else if (!trial_material_[c]) {
-      sigma.fill(0.0);  // no tension
-    } else {
-      // Plastic shear rate g mu, implicit in tau: tau = tau_tr p / (p + G dt g), the deviator scaled.
-      const double p = pressure(sigma), fluidity = std::max(state_.fluidity[c], 0.0);
-      const double scale = p / (p + moduli_.shear * dt * fluidity);
-      for (int q = 0; q < 3; ++q) sigma[q] = (sigma[q] + p) * scale - p;
-      for (int q = 3; q < 6; ++q) sigma[q] *= scale;
-    }
-    for (int q = 0; q < 6; ++q) {
-      stress[q] = sigma[q];
-      viscous[q] = damping * (sigma[q] - rotated_[c][q]);
-    }
-  }
+  });
 }
 
 void ContinuumSolver::transport() {

@@ -11,6 +11,7 @@
 // set), checks; each a named, timed phase.
 #pragma once
 
+#include <functional>
 #include <limits>
 #include <string>
 #include <vector>
@@ -22,6 +23,7 @@
 #include "model/model_state.hh"
 #include "model/phase_timer.hh"
 #include "model/scene.hh"
+#include "model/worker_pool.hh"
 #include "model/continuum/stress_update.hh"
 #include "model/continuum/transport.hh"
 #include "model/continuum/yield_law.hh"
@@ -57,6 +59,11 @@ class ContinuumSolver {
 
   /// Steps until time() == t: the last steps are shortened to land on it.
   void advance_to(double t);
+
+  /// The threads of the per-cell loops (elastic trial, plastic update): null
+  /// runs them on the calling thread. Not owned; the bits of every result are
+  /// the same for any pool (each cell computes alone, blocks fixed by the grid).
+  void set_pool(WorkerPool* pool) { pool_ = pool; }
 
   // --- boundary commands (take effect at the next step) ---
   void set_orifice_open(bool open);
@@ -166,8 +173,12 @@ class ContinuumSolver {
   /// uniform strain rate) are untouched; wall nodes are left to their constraint.
   void damp_hourglass();
 
+  /// task(first, end) over blocks of kCellBlock cells, on pool_.
+  void for_cell_blocks(const std::function<void(size_t, size_t)>& task);
+
   Scene scene_;
   Grid grid_;
+  WorkerPool* pool_ = nullptr;  ///< threads of the per-cell loops (null: this thread)
   ElasticModuli moduli_;
   YieldLaw yield_;
   Boundaries boundaries_;
