@@ -18,11 +18,19 @@ void run_scene(benchmark::State& state, const std::string& path, std::vector<std
   solver.relax_to_equilibrium();
   const long steps_before = solver.steps();
   const double time_before = solver.time();
-  for (auto _ : state) solver.advance_to(solver.time() + 1.0);
+  double cg_iterations = 0;  // of the nonlocal fluidity solve, summed over the steps
+  for (auto _ : state) {
+    const double until = solver.time() + 1.0;
+    while (solver.time() < until - 1e-12 * until) {
+      solver.step(until);
+      cg_iterations += solver.fluidity_report().iterations;
+    }
+  }
   const double steps = double(solver.steps() - steps_before);
   const double cells = double(solver.grid().cells());
   state.counters["cells"] = cells;
   state.counters["steps"] = steps;
+  state.counters["cg_per_step"] = cg_iterations / steps;
   state.counters["tau_per_s"] = benchmark::Counter(solver.time() - time_before, benchmark::Counter::kIsRate);
   state.counters["ns_per_cell_step"] =
       benchmark::Counter(steps * cells * 1e-9, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
@@ -32,6 +40,9 @@ void BM_SiloSeed(benchmark::State& state) {
   run_scene(state, "config/silo_seed.toml", {"grid.h=" + std::to_string(2.5 / double(state.range(0)))});
 }
 BENCHMARK(BM_SiloSeed)->Arg(1)->Arg(2)->Arg(4)->ArgName("refine")->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_SiloSeedLocal(benchmark::State& state) { run_scene(state, "config/silo_seed.toml", {"material.rheology=\"local\""}); }
+BENCHMARK(BM_SiloSeedLocal)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void BM_PushSeed(benchmark::State& state) { run_scene(state, "config/push_seed.toml", {}); }
 BENCHMARK(BM_PushSeed)->Unit(benchmark::kMillisecond)->UseRealTime();

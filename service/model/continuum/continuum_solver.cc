@@ -299,7 +299,9 @@ void ContinuumSolver::damp_hourglass() {
           const auto corners = cell_corners(g, i, j, k);
           double u[8][3], mean[3] = {0.0, 0.0, 0.0}, dx[3] = {0.0, 0.0, 0.0}, dy[3] = {0.0, 0.0, 0.0},
                           dz[3] = {0.0, 0.0, 0.0};
+#pragma GCC unroll 8
           for (int corner = 0; corner < 8; ++corner)
+#pragma GCC unroll 3
             for (int q = 0; q < 3; ++q) {
               const double v = u[corner][q] = state_.velocity[3 * corners[corner] + q];
               mean[q] += v;
@@ -309,14 +311,17 @@ void ContinuumSolver::damp_hourglass() {
             }
           // L times the corner offset (+-h/2, +-hy/2, +-h/2), by column: (h/2) (d/(4h)).
           double lx[3], ly[3], lz[3];
+#pragma GCC unroll 3
           for (int q = 0; q < 3; ++q) {
             mean[q] /= 8.0;
             lx[q] = 0.5 * g.h * (dx[q] / (4.0 * g.h));
             ly[q] = 0.5 * g.hy * (dy[q] / (4.0 * g.hy));
             lz[q] = 0.5 * g.h * (dz[q] / (4.0 * g.h));
           }
+#pragma GCC unroll 8
           for (int corner = 0; corner < 8; ++corner) {
             double* d = &delta[3 * corners[corner]];
+#pragma GCC unroll 3
             for (int q = 0; q < 3; ++q) {
               const double linear = mean[q] + (corner & 1 ? lx[q] : -lx[q]) + (corner & 2 ? ly[q] : -ly[q]) +
                                     (corner & 4 ? lz[q] : -lz[q]);

@@ -93,8 +93,10 @@ inline Eigen::Matrix3d velocity_gradient(const Grid& g, const std::vector<double
 inline void velocity_gradient(const Grid& g, const std::vector<double>& velocity, int i, int j, int k, double L[9]) {
   const auto n = cell_corners(g, i, j, k);
   double dx[3] = {0.0, 0.0, 0.0}, dy[3] = {0.0, 0.0, 0.0}, dz[3] = {0.0, 0.0, 0.0};
+#pragma GCC unroll 8
   for (int corner = 0; corner < 8; ++corner) {
     const double* u = &velocity[3 * n[corner]];
+#pragma GCC unroll 3
     for (int a = 0; a < 3; ++a) {
       (corner & 1 ? dx[a] += u[a] : dx[a] -= u[a]);
       (corner & 2 ? dy[a] += u[a] : dy[a] -= u[a]);
@@ -102,6 +104,7 @@ inline void velocity_gradient(const Grid& g, const std::vector<double>& velocity
     }
   }
   const double wx = 4.0 * g.h, wy = 4.0 * g.hy;
+#pragma GCC unroll 3
   for (int a = 0; a < 3; ++a) {
     L[3 * a] = dx[a] / wx;
     L[3 * a + 1] = dy[a] / wy;

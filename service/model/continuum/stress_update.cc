@@ -67,7 +67,9 @@ ElasticTrial elastic_trial(const SymTensor& s, const double L[9], double dt, con
   // T = Q sigma (sigma symmetric: rows xx xy xz / xy yy yz / xz yz zz), then R = T Q^T (symmetric).
   const double S[9] = {s[0], s[5], s[4], s[5], s[1], s[3], s[4], s[3], s[2]};
   double T[9];
+#pragma GCC unroll 3
   for (int r = 0; r < 3; ++r)
+#pragma GCC unroll 3
     for (int c = 0; c < 3; ++c) T[3 * r + c] = Q[3 * r] * S[c] + Q[3 * r + 1] * S[3 + c] + Q[3 * r + 2] * S[6 + c];
   auto R = [&](int r, int c) { return T[3 * r] * Q[3 * c] + T[3 * r + 1] * Q[3 * c + 1] + T[3 * r + 2] * Q[3 * c + 2]; };
   ElasticTrial out;
@@ -75,6 +77,7 @@ ElasticTrial elastic_trial(const SymTensor& s, const double L[9], double dt, con
   // D = sym(L); increment dt (lambda tr(D) I + 2 G D).
   const double D[6] = {L[0], L[4], L[8], 0.5 * (L[5] + L[7]), 0.5 * (L[2] + L[6]), 0.5 * (L[1] + L[3])};
   const double trace = D[0] + D[1] + D[2], two_g = 2.0 * moduli.shear, iso = moduli.lambda() * trace;
+#pragma GCC unroll 6
   for (int q = 0; q < 6; ++q) out.trial[q] = out.rotated[q] + dt * ((q < 3 ? iso : 0.0) + two_g * D[q]);
   // gamma_dot = sqrt(2 D':D'), off-diagonal components counted twice.
   const double mean = trace / 3.0, d0 = D[0] - mean, d1 = D[1] - mean, d2 = D[2] - mean;
