@@ -138,21 +138,26 @@ inline void store_stress(std::vector<double>& stress, size_t cell, const Eigen::
 }
 
 inline void add_internal_force(const Grid& g, const Eigen::Matrix3d& sigma, double volume, int i, int j, int k,
-                        std::vector<double>& force) {
+                               std::vector<double>& force) {
   // f_corner = -V sigma w_corner, w = (+-1/(4h), +-1/(4hy), +-1/(4h)): the three
   // signed columns of sigma scaled once, then added with each corner's signs.
-  const Eigen::Vector3d fx = -volume / (4.0 * g.h) * sigma.col(0), fy = -volume / (4.0 * g.hy) * sigma.col(1),
-                        fz = -volume / (4.0 * g.h) * sigma.col(2);
+  const double cx = -volume / (4.0 * g.h), cy = -volume / (4.0 * g.hy);
+  double fx[3], fy[3], fz[3];
+#pragma GCC unroll 3
+  for (int a = 0; a < 3; ++a) {
+    fx[a] = cx * sigma(a, 0);
+    fy[a] = cy * sigma(a, 1);
+    fz[a] = cx * sigma(a, 2);
+  }
   const bool ghost = k < 0;  // the ghost cell below the base: only its top corners (k = 0) exist
   const auto n = cell_corners(g, i, j, ghost ? 0 : k);
+#pragma GCC unroll 8
   for (int corner = 0; corner < 8; ++corner) {
     const bool top = corner & 4;
     if (ghost && !top) continue;
-    const size_t node = ghost ? n[corner - 4] : n[corner];
-    const Eigen::Vector3d f = (corner & 1 ? fx : -fx) + (corner & 2 ? fy : -fy) + (top ? fz : -fz);
-    force[3 * node] += f.x();
-    force[3 * node + 1] += f.y();
-    force[3 * node + 2] += f.z();
+    double* f = &force[3 * (ghost ? n[corner - 4] : n[corner])];
+#pragma GCC unroll 3
+    for (int a = 0; a < 3; ++a) f[a] += (corner & 1 ? fx[a] : -fx[a]) + (corner & 2 ? fy[a] : -fy[a]) + (top ? fz[a] : -fz[a]);
   }
 }
 
