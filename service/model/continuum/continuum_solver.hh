@@ -11,6 +11,7 @@
 // set), checks; each a named, timed phase.
 #pragma once
 
+#include <functional>
 #include <limits>
 #include <string>
 #include <vector>
@@ -22,7 +23,9 @@
 #include "model/model_state.hh"
 #include "model/phase_timer.hh"
 #include "model/scene.hh"
+#include "model/worker_pool.hh"
 #include "model/continuum/stress_update.hh"
+#include "model/continuum/transport.hh"
 #include "model/continuum/yield_law.hh"
 
 namespace granflow {
@@ -56,6 +59,11 @@ class ContinuumSolver {
 
   /// Steps until time() == t: the last steps are shortened to land on it.
   void advance_to(double t);
+
+  /// The threads of the per-cell loops (elastic trial, plastic update): null
+  /// runs them on the calling thread. Not owned; the bits of every result are
+  /// the same for any pool (each cell computes alone, blocks fixed by the grid).
+  void set_pool(WorkerPool* pool) { pool_ = pool; }
 
   // --- boundary commands (take effect at the next step) ---
   void set_orifice_open(bool open);
@@ -151,6 +159,9 @@ class ContinuumSolver {
  private:
   /// Cell c carries stress: holds material that is connected (phi >= phi_sep).
   bool carries_stress(size_t c) const;
+  /// stress_cell_ from the current fill and phi (they hold still from the
+  /// velocity phase to the end of the stress phase).
+  void mark_stress_cells();
   /// dt from the CFL limits, or numerics.dt when `forced`.
   void update_time_step(bool forced);
   /// Fill of every cell from the level set and the plate (solid_fraction_).
@@ -164,23 +175,36 @@ class ContinuumSolver {
   /// uniform strain rate) are untouched; wall nodes are left to their constraint.
   void damp_hourglass();
 
+  /// task(first, end) over blocks of kCellBlock cells, on pool_.
+  void for_cell_blocks(const std::function<void(size_t, size_t)>& task);
+
   Scene scene_;
   Grid grid_;
+  WorkerPool* pool_ = nullptr;  ///< threads of the per-cell loops (null: this thread)
   ElasticModuli moduli_;
   YieldLaw yield_;
   Boundaries boundaries_;
   ContinuumState state_;
   PhaseTimings timings_;
   std::vector<double> solid_fraction_;  ///< per cell, inside the plate
-  std::vector<double> hourglass_scratch_;
   std::vector<double> cell_velocity_;  ///< cell-centre velocity of this step, 3 per cell (update_stress)
+  std::vector<char> stress_cell_;      ///< per cell: carries_stress(c), refreshed by mark_stress_cells()
+  FluiditySolver fluidity_solver_;     ///< the nonlocal solve and its scratch
+  // Scratch of the phases, kept so a step allocates nothing:
+  std::vector<double> convection_;         ///< (u.grad)u, 3 per node (update_velocity)
+  std::vector<double> hourglass_scratch_;  ///< hourglass velocity defect times mass, 3 per node
+  std::vector<char> constrained_;          ///< per node: carries a wall constraint (damp_hourglass)
+  std::vector<char> has_mass_, next_has_mass_;  ///< per node: holds mass or a velocity extended into it
+  std::vector<double> advect_scratch_;     ///< the old field of advect_upwind
+  std::vector<double> level_set_before_, fill_before_, plate_before_;  ///< per cell, before transport()
+  PhiTransportScratch phi_scratch_;
   bool nonlocal_ = false;              ///< material.rheology == "nonlocal"
   /// dilatancy.enabled, off while relax_to_equilibrium holds phi frozen (a volume
   /// change that cannot happen would pump the pressure of every creeping cell).
   bool dilatancy_ = false;
   // Scratch of one stress update, per cell (trial_stress -> plastic_update):
-  std::vector<Eigen::Matrix3d> rotated_;  ///< old stress after the objective rotation, m g / d^2
-  std::vector<Eigen::Matrix3d> trial_;    ///< elastic trial stress, m g / d^2
+  std::vector<SymTensor> rotated_;  ///< old stress after the objective rotation, m g / d^2
+  std::vector<SymTensor> trial_;    ///< elastic trial stress, m g / d^2
   std::vector<double> trial_rate_;     ///< shear rate gamma_dot of the cell's L, 1/tau (mu(I))
   std::vector<char> trial_material_;   ///< carries stress with trial p > 0 (nonlocal: the fluidity domain)
   std::vector<double> g_loc_;          ///< local fluidity, 1/tau (nonlocal)
