@@ -22,7 +22,7 @@ ContinuumState drain(const std::string& rheology, int y_layers, int threads) {
                             "discrete.enabled=false"});
   ContinuumSolver solver(scene);
   WorkerPool pool(threads);
-  if (threads > 1) solver.set_pool(&pool);
+  if (threads > 1) solver.set_pool(&pool, 0);  // the seed's 1,680 cells are below the default threshold
   solver.set_orifice_open(true);
   for (int n = 0; n < 150; ++n) solver.step();
   return solver.state();

@@ -60,10 +60,18 @@ class ContinuumSolver {
   /// Steps until time() == t: the last steps are shortened to land on it.
   void advance_to(double t);
 
-  /// The threads of the per-cell loops (elastic trial, plastic update): null
-  /// runs them on the calling thread. Not owned; the bits of every result are
-  /// the same for any pool (each cell computes alone, blocks fixed by the grid).
-  void set_pool(WorkerPool* pool) { pool_ = pool; }
+  /// Grids smaller than this run their per-cell loops on the calling thread
+  /// even with a pool: the hand-off costs what the loop saves (silo_seed,
+  /// 1,680 cells: stress phase 0.26 s at 1 thread, 0.33 at 2; 6,720 cells:
+  /// 0.76 and 0.74-0.86 s).
+  static constexpr size_t kMinCellsForPool = 16384;
+  /// The threads of the per-cell loops (elastic trial, plastic update) of
+  /// grids with at least min_cells cells: null runs them on the calling
+  /// thread. Not owned; the bits of every result are the same for any pool
+  /// (each cell computes alone, blocks fixed by the grid).
+  void set_pool(WorkerPool* pool, size_t min_cells = kMinCellsForPool) {
+    pool_ = grid_.cells() >= min_cells ? pool : nullptr;
+  }
 
   // --- boundary commands (take effect at the next step) ---
   void set_orifice_open(bool open);
