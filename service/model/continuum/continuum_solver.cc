@@ -460,9 +460,7 @@ void ContinuumSolver::plastic_update() {
       } else {
         // Plastic shear rate g mu, implicit in tau: tau = tau_tr p / (p + G dt g), the deviator scaled.
         const double p = pressure(sigma), fluidity = std::max(state_.fluidity[c], 0.0);
-        const double scale = p / (p + moduli_.shear * dt * fluidity);
-        for (int q = 0; q < 3; ++q) sigma[q] = (sigma[q] + p) * scale - p;
-        for (int q = 3; q < 6; ++q) sigma[q] *= scale;
+        scale_deviator(sigma, p, p / (p + moduli_.shear * dt * fluidity));
       }
       if (dilatancy_ && pressure(sigma) > 0.0) {
         // Plastic volume change beta gamma_dot_p (dilatancy.hh), gamma_dot_p from the

@@ -19,6 +19,11 @@ double shear_stress(const SymTensor& s) {
   return std::sqrt(0.5 * (d0 * d0 + d1 * d1 + d2 * d2 + 2.0 * (s[3] * s[3] + s[4] * s[4] + s[5] * s[5])));
 }
 
+void scale_deviator(SymTensor& sigma, double p, double scale) {
+  for (int q = 0; q < 3; ++q) sigma[q] = (sigma[q] + p) * scale - p;
+  for (int q = 3; q < 6; ++q) sigma[q] *= scale;
+}
+
 double YieldLaw::mu_y(double phi) const {
   return std::clamp(params_.mu_0 + params_.beta * (phi - params_.phi_0), params_.mu_min, params_.mu_max);
 }
@@ -56,9 +61,7 @@ YieldOutcome YieldLaw::return_to_yield(SymTensor& sigma, double phi, double shea
   const double tau_bar = shear_stress(sigma), limit = mu(phi, shear_rate, p) * p;
   if (tau_bar <= limit) return YieldOutcome::elastic;
   // Deviator scaled back: s -> s limit / tau_bar, the pressure kept.
-  const double scale = limit / tau_bar;
-  for (int q = 0; q < 3; ++q) sigma[q] = (sigma[q] + p) * scale - p;
-  for (int q = 3; q < 6; ++q) sigma[q] *= scale;
+  scale_deviator(sigma, p, limit / tau_bar);
   return YieldOutcome::plastic;
 }
 

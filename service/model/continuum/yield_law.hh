@@ -51,5 +51,8 @@ double shear_stress(const Eigen::Matrix3d& sigma);
 /// p and tau_bar of symmetric components (xx yy zz yz xz xy).
 double pressure(const SymTensor& sigma);
 double shear_stress(const SymTensor& sigma);
+/// The deviator of sigma scaled by `scale`, its pressure p = pressure(sigma)
+/// kept: sigma -> scale (sigma + p I) - p I (a radial return, the fluidity's update).
+void scale_deviator(SymTensor& sigma, double p, double scale);
 
 }  // namespace granflow
