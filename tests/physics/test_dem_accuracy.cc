@@ -9,16 +9,15 @@
 // defaults, plus a stated margin. A default that drifts (mu_0 0.40 -> 0.30),
 // or a change of the numerics that costs accuracy, fails it.
 //
-//   6 d (20 tau), claimed (the nonlocal rheology, issue 12): velocity
-//   (flowing cells) 0.2169, phi 0.0129, stress 0.1241, discharge -3.0 %.
+//   6 d (20 tau), claimed (the nonlocal rheology, issue 12; a discrete step
+//   per 0.2 d of strain-made overlap, issue 11): velocity (flowing cells)
+//   0.2069, phi 0.0118, stress 0.1165, discharge -0.3 %.
 //   Margins: +0.02 on velocity and stress, +0.005 on phi (the 0.02 of the
 //   issue is larger than the phi error itself), 3 % on the discharge:
-//   |error| <= 6 %.
+//   |error| <= 3.3 %.
 //   4, 8, 10 d (12, 10, 8 tau; the DEM drained that long), the Beverloo
 //   check of docs/calibration.md: discharge within 10 % of the DEM's over the
-//   same interval (5 tau to the end); the 10 d run falls short of that (-10.4 %
-//   over 5-8 tau: the outflow's arch is a boundary condition) and is held at
-//   its own claim plus the 3 % margin: |error| <= 13.4 %. Their
+//   same interval (5 tau to the end; 10 d measures -9.0 %). Their
 //   field errors (measured at the defaults, listed in docs/benchmarks.md)
 //   are held to the same margins as the 6 d ones: the model is also judged
 //   on scenes it was not calibrated on.
@@ -91,15 +90,18 @@ void check(const Claim& c, const Errors& e) {
 
 TEST(DemAccuracy, ReferenceSiloWithinTheClaimedErrors) {
   test::TempDir dir;
-  const Claim d6{6, 20.0, 0.2169, 0.0129, 0.1241, 0.030 + 0.03};
+  const Claim d6{6, 20.0, 0.2069, 0.0118, 0.1165, 0.003 + 0.03};
   check(d6, drain_and_compare(dir, d6.width, d6.duration));
 }
 
 TEST(DemAccuracy, OtherSlotWidthsWithinTheClaimedErrors) {
   test::TempDir dir;
-  // 4 d phi: the local rheology's claim (the nonlocal one measures 0.0151, within the DEM's noise).
-  for (const Claim& c : {Claim{4, 12.0, 0.2509, 0.0146, 0.1609, 0.10}, Claim{8, 10.0, 0.1765, 0.0144, 0.1267, 0.10},
-                         Claim{10, 8.0, 0.1402, 0.0155, 0.1276, 0.104 + 0.03}})
+  // A claim moves only where the defaults measure better or equal
+  // (docs/benchmarks.md): 8 d phi and stress measure 0.0145 and 0.1283, 10 d
+  // velocity and phi 0.1411 and 0.0160 (within the DEM's noise); they keep
+  // the claims of before.
+  for (const Claim& c : {Claim{4, 12.0, 0.2507, 0.0146, 0.1591, 0.10}, Claim{8, 10.0, 0.1673, 0.0144, 0.1267, 0.10},
+                         Claim{10, 8.0, 0.1402, 0.0155, 0.1262, 0.10}})
     check(c, drain_and_compare(dir, c.width, c.duration));
 }
 

@@ -14,8 +14,10 @@ struct DiscreteParams {
   /// Adaptive interval (the default): a discrete step once the overlap the
   /// deformation accumulated since the last one can create in some material
   /// cell, |sym grad D| d (cell_strain.hh), reaches this, d (0: not used).
-  /// A rigid motion creates none, however far it goes.
-  double max_strain_overlap = 0.05;
+  /// A rigid motion creates none, however far it goes. 0.2 (issue 11, from
+  /// 0.05): a quarter of the discrete steps, 1.5x faster on silo_seed, the DEM
+  /// guard better at 6 d and within its bounds elsewhere (docs/benchmarks.md).
+  double max_strain_overlap = 0.2;
   /// ... or once the largest continuum displacement accumulated at a node
   /// (sum of u dt) reaches this, d (a bound on how far the particles are
   /// carried by one interpolated displacement; 0.2 with max_strain_overlap = 0
