@@ -12,6 +12,8 @@
 #include "model/discrete/deposition.hh"
 #include "model/grid.hh"
 #include "model/discrete/overlap_relaxation.hh"
+#include "model/discrete/pair_list.hh"
+#include "model/worker_pool.hh"
 
 namespace granflow {
 namespace {
@@ -113,6 +115,25 @@ void BM_CellListBuild(benchmark::State& state) {
                                                          benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 BENCHMARK(BM_CellListBuild)->Arg(0)->Arg(1)->ArgName("silo150")->Unit(benchmark::kMillisecond);
+
+void BM_PairListBuild(benchmark::State& state) {
+  // The relaxation's neighbour list (skin 0.3, every particle listed), built
+  // on one thread (the half list, transposed) or on a pool of two (row by row).
+  const double width = width_of(state);
+  const Particles p = jittered_packing(width, fill_of(state), 0.6, 0.05);
+  PairList pairs(width, kDepth, 0.3);
+  const int threads = int(state.range(1));
+  WorkerPool pool(threads);
+  for (auto _ : state) {
+    pairs.build(p, {}, threads > 1 ? &pool : nullptr);
+    benchmark::ClobberMemory();
+  }
+  state.counters["particles"] = double(p.size());
+  state.counters["pairs_per_particle"] = double(pairs.pairs()) / double(p.size());
+  state.counters["ns_per_particle"] = benchmark::Counter(double(state.iterations()) * double(p.size()) * 1e-9,
+                                                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_PairListBuild)->ArgsProduct({{0, 1}, {1, 2}})->ArgNames({"silo150", "threads"})->Unit(benchmark::kMillisecond);
 
 void BM_Deposition(benchmark::State& state) {
   const double width = width_of(state);

@@ -2,7 +2,8 @@
 // - A relaxation on the worker pool has the serial bits, and a pair list built
 //   on the pool (each row on its own) the serial build's arrays.
 // - The pair list with a skin (pair_list.hh), kept across sweeps and calls
-//   until some particle has moved half the skin, relaxes exactly as a
+//   while it holds every touching pair (no particle moved half the skin, or
+//   the few that did have all their contacts listed), relaxes exactly as a
 //   brute-force O(N^2) Jacobi sweep (to 1e-12 d), both while it is reused and
 //   after it is rebuilt.
 // - The cell strain (cell_strain.hh) vanishes for a rigid translation and
@@ -185,6 +186,98 @@ TEST(PairListSkin, ARowByRowBuildOnAPoolGivesTheSerialArrays) {
       EXPECT_TRUE(pooled_neighbour == neighbour);
     }
   }
+}
+
+TEST(PairListSkin, AFewFarMoversKeepTheListExactlyWhileTheirContactsAreListed) {
+  // still_complete() against the truth, an O(N^2) search for a touching pair
+  // with a listed particle that the list does not hold: a real packing, every
+  // or part of it listed, 1 to 12 particles moved 0.16 to 0.4 d (beyond half
+  // the skin; to 1.2 d in every third trial), the rest up to 0.15 d; then 40
+  // jumps (one particle onto another 4-6 d away, or two 8-10 d apart onto each
+  // other above the pile: out of the bins around each other's built position).
+  // Both answers must occur.
+  PackingRequest request;
+  request.width = 20, request.depth = 6, request.fill_height = 12, request.seed = 5;
+  const Particles packing = generate_packing(request);
+  const double skin = 0.3, depth = request.depth;
+  std::vector<std::uint8_t> partial(packing.size());
+  for (size_t n = 0; n < packing.size(); ++n) partial[n] = packing.x[n] < 12 || n % 5 == 0;
+  std::mt19937_64 rng(17);
+  std::uniform_real_distribution<double> u(0, 1);
+  int kept = 0, rebuilt = 0;
+  const auto pick = [&] { return size_t(u(rng) * double(packing.size())) % packing.size(); };
+  for (int trial = 0; trial < 160; ++trial) {
+    const bool all = trial % 2 == 0;
+    const std::span<const std::uint8_t> listed = all ? std::span<const std::uint8_t>() : partial;
+    PairList pairs(request.width, depth, skin);
+    pairs.build(packing, listed);
+    Particles moved = packing;
+    jiggle(moved, 0.15 * u(rng), 100 + trial);
+    int far = 0;
+    if (trial < 120) {
+      far = 1 + int(12 * u(rng));
+      for (int f = 0; f < far; ++f) {
+        const size_t i = pick();
+        const double step = 0.16 + (trial % 3 == 0 ? 1.04 : 0.24) * u(rng), a = 2 * 3.14159265358979 * u(rng);
+        const double c = 2 * u(rng) - 1, sxy = std::sqrt(1 - c * c);
+        moved.x[i] = packing.x[i] + step * sxy * std::cos(a), moved.y[i] = packing.y[i] + step * sxy * std::sin(a);
+        moved.z[i] = packing.z[i] + step * c;
+      }
+    } else {
+      // A jump of i onto j, 4-6 d away (out of the bins around i's built
+      // position), or (odd trials) of both, 8-10 d apart, to touch each other
+      // 2 d above the pile (where only the other far one can meet them).
+      size_t i = pick(), j = pick();
+      const double lo = trial % 2 == 0 ? 4.0 : 8.0;
+      for (double d = 0; d < lo || d > lo + 2;) {
+        i = pick(), j = pick();
+        d = std::hypot(packing.x[j] - packing.x[i], packing.z[j] - packing.z[i]);
+      }
+      const double reach = 0.5 * (packing.diameter[i] + packing.diameter[j]) - 0.05;
+      if (trial % 2 == 0) {
+        const double ex = packing.x[i] - packing.x[j], ez = packing.z[i] - packing.z[j], len = std::hypot(ex, ez);
+        moved.x[i] = packing.x[j] + reach * ex / len, moved.z[i] = packing.z[j] + reach * ez / len;
+        moved.y[i] = packing.y[j];
+      } else {
+        const double top = *std::max_element(packing.z.begin(), packing.z.end()) + 2;
+        const double cx = 0.5 * request.width;
+        moved.x[i] = cx - 0.5 * reach, moved.x[j] = cx + 0.5 * reach, moved.z[i] = moved.z[j] = top;
+        moved.y[i] = moved.y[j] = 0.5 * depth;
+      }
+      far = trial % 2 == 0 ? 1 : 2;
+    }
+    // Slot positions (y wrapped).
+    const size_t n = pairs.size();
+    std::vector<double> x(n), y(n), z(n);
+    for (size_t s = 0; s < n; ++s) {
+      const size_t i = pairs.index(s);
+      x[s] = moved.x[i], y[s] = moved.y[i] - depth * std::floor(moved.y[i] / depth), z[s] = moved.z[i];
+    }
+    // The truth: every touching pair with a listed particle is in its rows.
+    bool complete = true;
+    for (size_t a = 0; a < n && complete; ++a)
+      for (size_t b = a + 1; b < n; ++b) {
+        const size_t i = pairs.index(a), j = pairs.index(b);
+        if (!all && !partial[i] && !partial[j]) continue;
+        const double dx = x[b] - x[a], dz = z[b] - z[a];
+        double dy = y[b] - y[a];
+        dy -= depth * std::round(dy / depth);
+        const double reach = 0.5 * (packing.diameter[i] + packing.diameter[j]);
+        if (dx * dx + dy * dy + dz * dz >= reach * reach) continue;
+        const std::uint32_t* row = pairs.neighbours() + pairs.starts()[a];
+        const std::uint32_t* row_end = pairs.neighbours() + pairs.starts()[a + 1];
+        if (std::find(row, row_end, std::uint32_t(b)) == row_end) {
+          complete = false;
+          break;
+        }
+      }
+    const bool answer = pairs.still_complete(x.data(), y.data(), z.data());
+    EXPECT_EQ(answer, complete) << "trial " << trial << ": " << far << " far movers";
+    (answer ? kept : rebuilt)++;
+  }
+  std::printf("%zu particles, 160 trials: the list kept %d times, rebuilt %d\n", packing.size(), kept, rebuilt);
+  EXPECT_GT(kept, 10);
+  EXPECT_GT(rebuilt, 10);
 }
 
 // ---------------------------------------------------------------- cell strain

@@ -63,6 +63,13 @@ class CellList {
                    const std::uint8_t* bin_flag, std::uint32_t* lengths, std::vector<std::uint32_t>& rows,
                    std::vector<std::uint64_t>& keys) const;
 
+  /// Calls f(slot) for every slot of the 3 x 3 x 3 bins around the bin that
+  /// holds the point (x, y, z), d (found as build() bins a particle: clamped
+  /// in x and z, y wrapped), each bin once: every particle whose built
+  /// position is within one bin edge of the point.
+  template <class F>
+  void for_each_slot_around(double x, double y, double z, F&& f) const;
+
   /// Flags the bins holding at least one slot with slot_flag set (one per slot).
   void flag_bins(const std::vector<std::uint8_t>& slot_flag, std::vector<std::uint8_t>& bin_flag) const;
 
@@ -104,6 +111,23 @@ class CellList {
   std::vector<uint32_t> slot_of_;      ///< slot of each particle (its bin during build())
   std::vector<double> sx_, sy_, sz_, sr_;  ///< bin-ordered x, y (wrapped), z, radius, d
 };
+
+template <class F>
+void CellList::for_each_slot_around(double x, double y, double z, F&& f) const {
+  if (bin_start_.size() < 2) return;
+  const int ix = std::clamp(int(std::floor(x / bx_)), 0, nbx_ - 1);
+  const int iy = std::clamp(int((y - depth_ * std::floor(y / depth_)) / by_), 0, nby_ - 1);
+  const int iz = std::clamp(int(std::floor((z - z0_) / bz_)), 0, nbz_ - 1);
+  const int dy_max = nby_ >= 3 ? 1 : 0;
+  for (int jz = std::max(iz - 1, 0); jz <= std::min(iz + 1, nbz_ - 1); ++jz)
+    for (int dy = -dy_max; dy <= dy_max; ++dy) {
+      const int jy = iy + dy < 0 ? iy + dy + nby_ : (iy + dy >= nby_ ? iy + dy - nby_ : iy + dy);
+      // Bins jx = ix - 1 .. ix + 1 of a row are consecutive slots.
+      const uint32_t s0 = bin_start_[bin_of(std::max(ix - 1, 0), jy, jz)];
+      const uint32_t s1 = bin_start_[bin_of(std::min(ix + 1, nbx_ - 1), jy, jz) + 1];
+      for (uint32_t s = s0; s < s1; ++s) f(s);
+    }
+}
 
 template <class F>
 void CellList::for_each_near_sorted(double margin, F&& f, const std::uint8_t* bin_flag) const {

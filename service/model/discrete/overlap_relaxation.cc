@@ -80,7 +80,7 @@ void OverlapRelaxation::load(const Particles& p, std::span<const std::uint8_t> a
     return;
   }
   gather();
-  if (pairs_.moved_beyond_half_skin(x_.data(), y_.data(), z_.data(), pool_)) {
+  if (!pairs_.still_complete(x_.data(), y_.data(), z_.data(), pool_)) {
     pairs_.build(p, active, pool_);
     gather();
   }
@@ -176,8 +176,8 @@ RelaxationReport OverlapRelaxation::relax(Particles& p, const RelaxationParams& 
   const double depth = walls_.depth;
   load(p, active);
   for (bool first = true;; first = false) {
-    // The sweeps move particles too: rebuild once one has gone half the skin.
-    if (!first && pairs_.moved_beyond_half_skin(x_.data(), y_.data(), z_.data(), pool_)) {
+    // The sweeps move particles too: rebuild once the list may miss a contact.
+    if (!first && !pairs_.still_complete(x_.data(), y_.data(), z_.data(), pool_)) {
       store(p);
       load(p, active);
     }

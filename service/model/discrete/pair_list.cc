@@ -114,4 +114,44 @@ bool PairList::moved_beyond_half_skin(const double* x, const double* y, const do
   return false;
 }
 
+bool PairList::still_complete(const double* x, const double* y, const double* z, WorkerPool* pool) const {
+  if (!moved_beyond_half_skin(x, y, z, pool)) return true;
+  const double* rx = cells_.sorted_x().data();
+  const double* ry = cells_.sorted_y().data();
+  const double* rz = cells_.sorted_z().data();
+  const double* r = cells_.sorted_radius().data();
+  const double depth = cells_.depth(), half_depth = 0.5 * depth, limit = 0.25 * skin_ * skin_;
+  const size_t n = size();
+  const auto separation2 = [&](const double* px, const double* py, const double* pz, std::uint32_t i, const double* qx,
+                               const double* qy, const double* qz, std::uint32_t j) {
+    const double dx = qx[j] - px[i], dz = qz[j] - pz[i];
+    double dy = qy[j] - py[i];
+    dy += (dy < -half_depth ? depth : 0.0) - (dy > half_depth ? depth : 0.0);  // minimum image
+    return dx * dx + dy * dy + dz * dz;
+  };
+  // The far slots, from the blocks moved_beyond_half_skin() found them in.
+  far_.clear();
+  for (size_t b = 0; b < block_worst_.size(); ++b) {
+    if (!(block_worst_[b] > limit)) continue;
+    for (size_t s = b * kBlockSlots, end = std::min(n, s + kBlockSlots); s < end; ++s)
+      if (separation2(rx, ry, rz, std::uint32_t(s), x, y, z, std::uint32_t(s)) > limit) far_.push_back(std::uint32_t(s));
+    if (far_.size() > kMaxFarSlots) return false;
+  }
+  // A touching pair of far slot i and slot j that i's row does not hold.
+  const auto missing = [&](std::uint32_t i, std::uint32_t j) {
+    if (j == i || !(listed_[i] | listed_[j])) return false;
+    const double reach = r[i] + r[j];
+    if (!(separation2(x, y, z, i, x, y, z, j) < reach * reach)) return false;
+    const std::uint32_t* row = neighbour_.data();
+    return std::find(row + start_[i], row + start_[i + 1], j) == row + start_[i + 1];
+  };
+  for (std::uint32_t i : far_) {
+    bool found = false;
+    cells_.for_each_slot_around(x[i], y[i], z[i], [&](std::uint32_t j) { found |= missing(i, j); });
+    for (std::uint32_t j : far_) found |= missing(i, j);
+    if (found) return false;
+  }
+  return true;
+}
+
 }  // namespace granflow

@@ -57,6 +57,17 @@ class PairList {
   /// skin / 2 from its reference: the list may miss a touching pair.
   /// On `pool` (null: the calling thread).
   bool moved_beyond_half_skin(const double* x, const double* y, const double* z, WorkerPool* pool = nullptr) const;
+  /// Every touching pair (r_i + r_j > |x_j - x_i|, the relaxation's test) with
+  /// a listed particle is in the list at the slot positions x, y, z. A pair of
+  /// two slots that moved at most skin / 2 each is (the LAMMPS / HOOMD rule);
+  /// when some moved farther (the far slots, at most kMaxFarSlots: a sweep
+  /// often moves only a few particles that far), each one's touching partners
+  /// are looked up: those around its position in the built bins (a partner
+  /// that moved at most skin / 2 is binned within one bin edge of it) and the
+  /// other far slots. Exact either way; false means rebuild.
+  bool still_complete(const double* x, const double* y, const double* z, WorkerPool* pool = nullptr) const;
+  /// Most far slots still_complete() looks up before it asks for a rebuild.
+  static constexpr size_t kMaxFarSlots = 512;
 
   double skin() const { return skin_; }
   size_t size() const { return cells_.size(); }
@@ -85,6 +96,7 @@ class PairList {
   std::vector<std::uint8_t> listed_;      ///< per slot: its pairs are listed
   std::vector<std::uint8_t> bin_flag_;    ///< scratch of build(): bins holding a listed slot
   mutable std::vector<double> block_worst_;  ///< scratch of moved_beyond_half_skin(): per block of slots, d^2
+  mutable std::vector<std::uint32_t> far_;   ///< scratch of still_complete(): slots moved beyond skin / 2
   static constexpr size_t kBlockSlots = 512;
   bool all_listed_ = false;               ///< the last build listed every particle
 
