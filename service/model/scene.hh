@@ -68,7 +68,11 @@ struct NonlocalParams {
   double a = 0.48;             ///< A: xi = A d / sqrt(|mu - mu_s|)
   double b = 0.9377;           ///< b: g_loc = sqrt(p / (rho_s d^2)) (mu - mu_s) / (b mu)
   double xi_max = 10.0;        ///< cap of the cooperativity length xi, d
-  double tolerance = 1e-6;     ///< relative residual of the fluidity solve
+  /// Relative residual of the fluidity solve. 1e-3 (issue 11, from 1e-6): the
+  /// solve is warm-started from the last step's g, and the DEM guard's rows
+  /// move by at most 0.0004 (6 d discharge -0.3 points), at h = 2.5 and 1.25,
+  /// for 18 % less continuum time.
+  double tolerance = 1e-3;
   int max_iterations = 200;    ///< conjugate-gradient iterations per step at most
 };
 

@@ -17,6 +17,10 @@ Scene silo(int y_layers) {
   s.orifice.center = 15.0;
   s.orifice.width = 6.0;
   s.orifice.open = true;
+  // The discretisations are compared, not the solver: the fluidity solve is
+  // converged tightly (at the default relative residual 1e-3 the two grids'
+  // solves stop at different iterates, 6e-5 apart in stress).
+  s.nonlocal.tolerance = 1e-10;
   return s;
 }
 
