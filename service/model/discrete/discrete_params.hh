@@ -39,10 +39,13 @@ struct DiscreteParams {
   /// either (plug flow is advected, rest is left alone). false: every particle
   /// is advected and relaxed at every discrete step.
   bool skip_rest = true;
-  /// d. 0.005: the largest value whose flow matches relaxing every particle
-  /// (silo_w40: FWHM of -v_z 3.9 / 9.6 / 13.4 d at z = 0.5 / 5.5 / 10.5 for
-  /// 0.001, 0.005 and skip_rest = false; 0.01 narrows the upper zone to 11.2 d).
-  double relax_strain_overlap = 0.005;
+  /// d. 0.02 (issue 11, from 0.005): under the nonlocal rheology the flow
+  /// matches relaxing every particle (silo_w40: FWHM of -v_z 3.99 / 8.02 /
+  /// 13.96 d at z = 0.5 / 5.5 / 10.5 against 3.99 / 8.03 / 14.10 with
+  /// skip_rest = false; 0.05 narrows the upper two to 7.88 / 13.77), silo_seed
+  /// 1.3x faster. (Under the local rheology 0.01 narrowed the upper zone from
+  /// 13.4 to 11.2 d.)
+  double relax_strain_overlap = 0.02;
   double rest_speed = 0.005;  ///< d / tau (a tenth of the seed's push speed)
   /// Discharged particles are put back on the free surface (a run without end).
   bool recycle = false;
