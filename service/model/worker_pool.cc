@@ -1,10 +1,25 @@
 #include "model/worker_pool.hh"
 
 #include <algorithm>
+#include <chrono>
+#include <utility>
 
 #include "model/verify.hh"
 
 namespace granflow {
+
+namespace {
+
+/// A hint to the core that this is a spin-wait loop.
+inline void cpu_relax() {
+#if defined(__x86_64__) || defined(__i386__)
+  __builtin_ia32_pause();
+#else
+  std::this_thread::yield();
+#endif
+}
+
+}  // namespace
 
 WorkerPool::WorkerPool(int threads) {
   VERIFY(threads >= 1, "a worker pool needs at least one thread");
@@ -14,7 +29,8 @@ WorkerPool::WorkerPool(int threads) {
 WorkerPool::~WorkerPool() {
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    stop_ = true;
+    stop_.store(true);
+    generation_.fetch_add(1);
   }
   wake_.notify_all();
   for (std::thread& w : workers_) w.join();
@@ -26,26 +42,46 @@ int WorkerPool::hardware_threads() {
 }
 
 void WorkerPool::drain() {
-  std::unique_lock<std::mutex> lock(mutex_);
-  while (next_ < blocks_) {
-    const size_t b = next_++;
-    ++running_;
-    lock.unlock();
-    (*task_)(b);
-    lock.lock();
-    if (--running_ == 0 && next_ >= blocks_) done_.notify_all();
+  for (;;) {
+    std::uint64_t word = job_.load(std::memory_order_acquire);
+    const std::uint64_t next = word & kCountMask, blocks = (word >> kCountBits) & kCountMask;
+    if (next >= blocks) return;  // every block of this job is taken
+    // Fails if another thread took this block or a new job replaced the word.
+    if (!job_.compare_exchange_weak(word, word + 1, std::memory_order_acq_rel)) continue;
+    try {
+      (*task_)(size_t(next));
+    } catch (...) {
+      // The job's first error is rethrown by for_blocks().
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (!error_) error_ = std::current_exception();
+    }
+    done_.fetch_add(1, std::memory_order_release);
   }
+}
+
+bool WorkerPool::wait_for_job(std::uint64_t seen) {
+  using Clock = std::chrono::steady_clock;
+  const Clock::time_point give_up = Clock::now() + std::chrono::microseconds(kSpinMicroseconds);
+  for (int spin = 0; generation_.load(std::memory_order_acquire) == seen; ++spin) {
+    cpu_relax();
+    if (spin % 64 == 63 && Clock::now() > give_up) {
+      // Asleep: counted in sleeping_ before the generation is checked again
+      // under the lock, so a caller that publishes after that check sees the
+      // count and wakes it.
+      std::unique_lock<std::mutex> lock(mutex_);
+      sleeping_.fetch_add(1);
+      wake_.wait(lock, [&] { return generation_.load() != seen; });
+      sleeping_.fetch_sub(1);
+      break;
+    }
+  }
+  return !stop_.load();
 }
 
 void WorkerPool::work() {
   std::uint64_t seen = 0;
-  for (;;) {
-    {
-      std::unique_lock<std::mutex> lock(mutex_);
-      wake_.wait(lock, [&] { return stop_ || job_ != seen; });
-      if (stop_) return;
-      seen = job_;
-    }
+  while (wait_for_job(seen)) {
+    seen = generation_.load(std::memory_order_acquire);
     drain();
   }
 }
@@ -55,19 +91,24 @@ void WorkerPool::for_blocks(size_t blocks, const std::function<void(size_t)>& ta
     for (size_t b = 0; b < blocks; ++b) task(b);
     return;
   }
-  {
+  VERIFY(blocks <= kCountMask, "too many blocks for one job of the worker pool");
+  // The last job's blocks are all done, so no thread reads task_ now; a
+  // thread still trying to claim one of them fails on the new word.
+  task_ = &task;
+  done_.store(0, std::memory_order_relaxed);
+  const std::uint64_t generation = (job_.load(std::memory_order_relaxed) >> (2 * kCountBits)) + 1;
+  job_.store((generation << (2 * kCountBits)) | (std::uint64_t(blocks) << kCountBits), std::memory_order_release);
+  generation_.fetch_add(1);  // sequentially consistent: before sleeping_ is read
+  if (sleeping_.load() > 0) {
     std::lock_guard<std::mutex> lock(mutex_);
-    task_ = &task;
-    blocks_ = blocks;
-    next_ = 0;
-    running_ = 0;
-    ++job_;
+    wake_.notify_all();
   }
-  wake_.notify_all();
   drain();
-  std::unique_lock<std::mutex> lock(mutex_);
-  done_.wait(lock, [&] { return next_ >= blocks_ && running_ == 0; });
+  for (int spin = 0; done_.load(std::memory_order_acquire) < blocks; ++spin)
+    if (spin < 4096) cpu_relax();
+    else std::this_thread::yield();
   task_ = nullptr;
+  if (error_) std::rethrow_exception(std::exchange(error_, nullptr));
 }
 
 void for_ranges(WorkerPool* pool, size_t n, size_t block, const std::function<void(size_t, size_t)>& task) {

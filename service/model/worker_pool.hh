@@ -7,11 +7,21 @@
 // every block its own output (a range of slots, a per-block partial sum) and
 // combining the partial results in block order afterwards; the blocks must
 // not depend on threads().
+//
+// The hand-off is built for many short loops (the continuum's per-cell loops
+// take tens of microseconds): a job is one atomic word (its generation, its
+// block count and the next block), a block is claimed by a compare-exchange
+// that fails once the job has changed, and the caller returns when all blocks
+// are done (no lock on the way, and no wait for a worker that took no block).
+// Between jobs a worker spins for kSpinMicroseconds, then sleeps on a
+// condition variable until the next job (a silo at rest costs no core).
 #pragma once
 
+#include <atomic>
 #include <condition_variable>
 #include <cstddef>
 #include <cstdint>
+#include <exception>
 #include <functional>
 #include <mutex>
 #include <thread>
@@ -31,23 +41,36 @@ class WorkerPool {
   /// All cores of this machine (at least 1): the default thread count.
   static int hardware_threads();
 
-  /// task(b) for b = 0 .. blocks - 1, in any order and on any thread; returns when all ran.
+  /// task(b) for b = 0 .. blocks - 1, in any order and on any thread; returns
+  /// when all ran. Called from one thread at a time (the model's). An
+  /// exception of a task is rethrown here once every thread is done.
   void for_blocks(size_t blocks, const std::function<void(size_t)>& task);
 
+  /// How long an idle worker watches for the next job before it sleeps, us.
+  static constexpr int kSpinMicroseconds = 100;
+
  private:
-  /// Takes blocks of the current job until none is left.
+  /// Claims and runs blocks of the job it was called for until none is left.
   void drain();
   void work();
+  /// Waits for a generation other than `seen` (spinning, then asleep); false: stop.
+  bool wait_for_job(std::uint64_t seen);
+
+  // The job word: generation (bits 40-63), block count (20-39), next block (0-19).
+  static constexpr int kCountBits = 20;
+  static constexpr std::uint64_t kCountMask = (std::uint64_t(1) << kCountBits) - 1;
 
   std::vector<std::thread> workers_;
+  const std::function<void(size_t)>* task_ = nullptr;  ///< the current job's task (stable while a block runs)
+  std::atomic<std::uint64_t> job_{0};         ///< the job word above
+  std::atomic<size_t> done_{0};               ///< blocks of the current job finished
+  std::atomic<std::uint64_t> generation_{0};  ///< jobs published: a change wakes the workers
+  std::atomic<bool> stop_{false};
+  std::exception_ptr error_;                  ///< the current job's first exception (under mutex_)
+  // Sleeping workers.
   std::mutex mutex_;
-  std::condition_variable wake_, done_;
-  const std::function<void(size_t)>* task_ = nullptr;
-  size_t blocks_ = 0;
-  size_t next_ = 0;            ///< next block to hand out (under mutex_)
-  size_t running_ = 0;         ///< blocks handed out and not finished
-  std::uint64_t job_ = 0;      ///< job counter: a change wakes the workers
-  bool stop_ = false;
+  std::condition_variable wake_;
+  std::atomic<int> sleeping_{0};
 };
 
 /// task(first, end) for the ranges [b * block, min(n, (b + 1) * block)) of

@@ -63,7 +63,8 @@ class ContinuumSolver {
   /// Grids smaller than this run their per-cell loops on the calling thread
   /// even with a pool: the hand-off costs what the loop saves (silo_seed,
   /// 1,680 cells: stress phase 0.26 s at 1 thread, 0.33 at 2; 6,720 cells:
-  /// 0.76 and 0.74-0.86 s).
+  /// 0.76 and 0.74-0.86 s). With the spinning hand-off (worker_pool.hh) the
+  /// 1,680 cells still gain nothing (0.21 s against 0.23).
   static constexpr size_t kMinCellsForPool = 16384;
   /// The threads of the per-cell loops (elastic trial, plastic update) of
   /// grids with at least min_cells cells: null runs them on the calling
