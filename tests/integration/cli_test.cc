@@ -57,7 +57,9 @@ TEST(Cli, UsageErrorsExit64) {
     for (const auto& a : args) cmd += a + " ";
     EXPECT_EQ(r.exit_code, 64) << cmd << "\n" << r.err;
     EXPECT_FALSE(r.err.empty()) << cmd;
-    if (cmd.find("--threads") != std::string::npos) EXPECT_NE(r.err.find("--threads"), std::string::npos) << r.err;
+    if (cmd.find("--threads") != std::string::npos) {
+      EXPECT_NE(r.err.find("--threads"), std::string::npos) << r.err;
+    }
   }
 }
 
