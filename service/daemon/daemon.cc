@@ -138,7 +138,10 @@ void Daemon::start_recording() {
     if (const char* user = std::getenv("USER"); user && *user) particles->author = user;
     particles->creator_version = GRANFLOW_VERSION;
   }
-  RecordingInfo info{.writer = "granflowd", .unit = options_.unit, .bead_diameter = options_.bead_diameter};
+  RecordingInfo info;
+  info.writer = "granflowd";
+  info.unit = options_.unit;
+  info.bead_diameter = options_.bead_diameter;
   recorder_ = std::make_unique<SessionRecorder>(r, model_->continuum().grid(), scene_to_toml(scene_), particles, info);
   logger("io")->info("recording to {}: {:g} frames per s{}{}", options_.record, r.hz,
                      r.particles_every > 0 ? fmt::format(", particles every {:g} tau", r.particles_every) : "",

@@ -50,7 +50,9 @@ TEST(DdsTransport, FieldFramesReachAnotherProcess) {
       EXPECT_FLOAT_EQ(frame.phi()[cells - 1], static_cast<float>(frame.step() + (cells - 1) * 1e-6));
       EXPECT_EQ(frame.velocity()[7], -static_cast<float>(frame.step()));
       EXPECT_EQ(frame.stress()[6 * 100 + 4], 4.0f);
-      if (received > 1) EXPECT_GT(frame.step(), last_step);
+      if (received > 1) {
+        EXPECT_GT(frame.step(), last_step);
+      }
       last_step = frame.step();
     }
   }

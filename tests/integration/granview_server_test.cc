@@ -82,7 +82,7 @@ class FakeDaemon : public fdds::DataReaderListener {
     acks_ = participant_.create_writer(unit_, TopicKind::ack);
     fields_ = participant_.create_writer(unit_, TopicKind::fields);
     commands_ = participant_.create_reader(unit_, TopicKind::command, this);
-    frames_thread_ = std::thread([=] {
+    frames_thread_ = std::thread([=, this] {
       granflow::FieldFrame f;
       f.unit(unit_);
       f.nx(nx);

@@ -89,7 +89,9 @@ void check_components(int y_layers) {
                 quarter, worst, (expected - sigma0).cwiseAbs().maxCoeff());
     EXPECT_LT(worst, 1e-9) << quarter << "/4 turn";
     // The expected tensor differs from the unrotated one, so keeping sigma_0 fails above.
-    if (quarter < 4) EXPECT_GT((expected - sigma0).cwiseAbs().maxCoeff(), 1.0);
+    if (quarter < 4) {
+      EXPECT_GT((expected - sigma0).cwiseAbs().maxCoeff(), 1.0);
+    }
   }
   // Invariants after the turn (the former form of this test; implied by the above).
   const Eigen::Matrix3d m = stress_matrix(block.solver.stress(), 0);

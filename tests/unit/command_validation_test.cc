@@ -24,7 +24,7 @@ granflow::BoundaryCommand command(granflow::CommandKind kind, uint64_t seq = 1) 
 }
 
 std::string reject(const granflow::BoundaryCommand& c, const granflow::dds::CommandContext& ctx = context(),
-                   const granflow::dds::SeqHistory& h = {}) {
+                   const granflow::dds::SeqHistory& h = granflow::dds::SeqHistory()) {
   return granflow::dds::command_rejection(c, ctx, h);
 }
 
