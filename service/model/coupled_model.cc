@@ -355,10 +355,12 @@ void CoupledModel::restore(const ModelState& m) {
 
 void CoupledModel::deposit(double nudge) {
   deposit_volume_fraction(continuum_.grid(), particles_, solid_, pool_.get());
-  if (nudge > 0) continuum_.nudge_surface(solid_, bulk_solid_fraction(solid_), nudge);
-  // The surface nudge sees the deposit itself; density and yield its coarse graining.
   const Grid& g = continuum_.grid();
+  // Density, yield and the surface nudge all see the coarse-grained deposit:
+  // on fine grids the raw one is rough at the cell scale, and a surface
+  // drawn through it has slopes steeper than repose that creep for ever.
   coarse_grain_along_x(g, coarse_graining_passes(discrete_.phi_smoothing, g.h), solid_);
+  if (nudge > 0) continuum_.nudge_surface(solid_, bulk_solid_fraction(solid_), nudge);
   continuum_.set_packing_fraction(solid_);
 }
 

@@ -1,5 +1,5 @@
-// Coarse graining of the deposited packing fraction along x (issue 12 item 6),
-// an option (discrete.phi_smoothing, default off). The cloud-in-cell
+// Coarse graining of the deposited packing fraction along x (issue 12 item 6;
+// discrete.phi_smoothing, default 1 d: no pass at h = 2.5). The cloud-in-cell
 // deposition (deposition.hh) sees ~57 particles per seed cell (2.5 x 8 x
 // 2.5 d): its phi carries counting noise of about 1 % from cell to cell,
 // which the yield law's beta = 4 turns into friction noise and the stress into
@@ -11,8 +11,10 @@
 //   f_i <- (f_i-1 + 2 f_i + f_i+1) / 4      (variance h^2 / 2 each),
 // reflected at the walls, so every pass conserves the solid in each row and
 // the width in d does not depend on the grid. Only x: along z the filter
-// smears the free surface. Why it is off: docs/benchmarks.md, "Coarse
-// graining of phi".
+// smears the free surface. Why the default is 1 d (no pass at h = 2.5, one
+// at 1.25, 3 at 0.833): docs/benchmarks.md, "Coarse graining of phi"; without
+// it a grid finer than ~1 d holds cells of a few particle centres that read
+// phi below phi_sep, and the initial equilibrium does not start.
 #pragma once
 
 #include <vector>

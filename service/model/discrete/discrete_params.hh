@@ -53,10 +53,12 @@ struct DiscreteParams {
   /// Weight (0..1) of the level-set nudge toward the pile surface per discrete step.
   double surface_nudge = 0.5;
   /// Standard deviation of the coarse graining of the deposited phi along x, d
-  /// (coarse_graining.hh); 0 (default): the cloud-in-cell deposit as it is.
-  /// 1.75 (one pass at h = 2.5) lowers the stress error but narrows the upper
-  /// flowing zone (docs/benchmarks.md, "Coarse graining of phi").
-  double phi_smoothing = 0.0;
+  /// (coarse_graining.hh): a width in particle diameters, so with the default 1 d
+  /// no pass where the cells are coarser than h = 2, one at 1.25, 3 at 0.833,
+  /// where a cell holds ~6 particle centres. 0: the cloud-in-cell deposit as
+  /// it is. 1.75 (one pass at h = 2.5) lowers the stress error but narrows
+  /// the upper flowing zone (docs/benchmarks.md, "Coarse graining of phi").
+  double phi_smoothing = 1.0;
 };
 
 }  // namespace granflow
