@@ -68,6 +68,13 @@ struct NonlocalParams {
   double a = 0.48;             ///< A: xi = A d / sqrt(|mu - mu_s|)
   double b = 0.9377;           ///< b: g_loc = sqrt(p / (rho_s d^2)) (mu - mu_s) / (b mu)
   double xi_max = 10.0;        ///< cap of the cooperativity length xi, d
+  /// Delta mu = mu_2 - mu_s of a saturating local law (Jop, Forterre &
+  /// Pouliquen 2006: mu(I) = mu_s + Delta mu / (I_0 / I + 1), I_0 = Delta mu / b;
+  /// their glass beads' 0.26, from which the papers' b = 0.26 / 0.279 comes):
+  /// steady local flow never needs friction above mu_2. It makes the coupled
+  /// discharge converge in h (docs/calibration.md, "A friction that
+  /// saturates"). 0: the papers' linear law mu = mu_s + b I, unbounded.
+  double delta_mu = 0.26;
   /// Relative residual of the fluidity solve. 1e-3 (issue 11, from 1e-6): the
   /// solve is warm-started from the last step's g, and the DEM guard's rows
   /// move by at most 0.0004 (6 d discharge -0.3 points), at h = 2.5 and 1.25,

@@ -17,7 +17,7 @@
 //   |error| <= 3.3 %.
 //   4, 8, 10 d (12, 10, 8 tau; the DEM drained that long), the Beverloo
 //   check of docs/calibration.md: discharge within 10 % of the DEM's over the
-//   same interval (5 tau to the end; 10 d measures -9.0 %). Their
+//   same interval (5 tau to the end; 10 d measures -8.75 %). Their
 //   field errors (measured at the defaults, listed in docs/benchmarks.md)
 //   are held to the same margins as the 6 d ones: the model is also judged
 //   on scenes it was not calibrated on.
@@ -97,11 +97,12 @@ TEST(DemAccuracy, ReferenceSiloWithinTheClaimedErrors) {
 TEST(DemAccuracy, OtherSlotWidthsWithinTheClaimedErrors) {
   test::TempDir dir;
   // A claim moves only where the defaults measure better or equal
-  // (docs/benchmarks.md): 8 d phi and stress measure 0.0145 and 0.1283, 10 d
-  // velocity and phi 0.1411 and 0.0160 (within the DEM's noise); they keep
-  // the claims of before.
-  for (const Claim& c : {Claim{4, 12.0, 0.2507, 0.0146, 0.1591, 0.10}, Claim{8, 10.0, 0.1673, 0.0144, 0.1267, 0.10},
-                         Claim{10, 8.0, 0.1402, 0.0155, 0.1262, 0.10}})
+  // (docs/benchmarks.md). With the saturating friction (nonlocal.delta_mu
+  // 0.26) 4 d velocity measures 0.2521, 8 d phi and stress 0.0146 and
+  // 0.1272, 10 d velocity and phi 0.1473 and 0.0161; they keep the claims of
+  // before.
+  for (const Claim& c : {Claim{4, 12.0, 0.2507, 0.0146, 0.1581, 0.10}, Claim{8, 10.0, 0.1671, 0.0144, 0.1267, 0.10},
+                         Claim{10, 8.0, 0.1402, 0.0155, 0.1244, 0.10}})
     check(c, drain_and_compare(dir, c.width, c.duration));
 }
 

@@ -111,6 +111,7 @@ Scene nonlocal_patch(const PointCase& pc) {
   s.material.rheology = "nonlocal";
   s.yield = YieldParams{};  // mu_s = mu_y(0.6) = mu_0 = 0.40
   s.nonlocal.b = pc.b;
+  s.nonlocal.delta_mu = 0.0;  // the papers' linear law (the saturating one: its own test below)
   s.nonlocal.tolerance = 1e-14;
   s.dilatancy.enabled = false;  // the shear part alone, p unchanged (the volume change: test_dilatancy)
   return s;
@@ -179,6 +180,33 @@ TEST(NonlocalStress, SteadyShearFollowsMuSPlusBI) {
     const double mu = shear_stress(stress_matrix(solver.stress(), 0)) / pc.p;
     std::printf("I %.3f: tau_bar / p %.9f, mu_s + b I %.9f\n", inertial, mu, pc.mu_s + pc.b * inertial);
     EXPECT_NEAR(mu, pc.mu_s + pc.b * inertial, 1e-8);
+  }
+}
+
+TEST(NonlocalStress, SteadyShearFollowsTheSaturatingLawWithDeltaMu) {
+  // nonlocal.delta_mu = D: mu = mu_s + D / (I_0 / I + 1), I_0 = D / b, which
+  // starts as mu_s + b I and stays below mu_s + D however fast the shear
+  // (Jop et al. 2006; D 0.26 for glass beads). I = 5 would need mu 5.1 under
+  // the linear law.
+  const double D = 0.26;
+  for (double inertial : {0.01, 0.2, 1.0, 5.0}) {
+    PointCase pc;
+    const double gamma_dot = inertial * std::sqrt(pc.p / kRhoS);
+    pc.rate = 0.5 * gamma_dot;
+    Scene scene = nonlocal_patch(pc);
+    scene.nonlocal.delta_mu = D;
+    ContinuumSolver solver(scene);
+    test::set_uniform_stress(solver, -pc.p * Eigen::Matrix3d::Identity());
+    test::set_node_velocity(solver,
+                            [&](double x, double, double z) { return Eigen::Vector3d(pc.rate * x, 0, -pc.rate * z); });
+    solver.state().dt = 0.005;
+    for (int n = 0; n < 4000; ++n) solver.update_stress(true);
+    const double mu = shear_stress(stress_matrix(solver.stress(), 0)) / pc.p;
+    const double i0 = D / pc.b, expected = pc.mu_s + D / (i0 / inertial + 1.0);
+    std::printf("I %.3f: tau_bar / p %.9f, mu_s + D / (I_0 / I + 1) %.9f (linear law %.4f)\n", inertial, mu, expected,
+                pc.mu_s + pc.b * inertial);
+    EXPECT_NEAR(mu, expected, 1e-8);
+    EXPECT_LT(mu, pc.mu_s + D);
   }
 }
 

@@ -33,6 +33,7 @@ inline void expect_same_scene(const Scene& a, const Scene& b) {
   EXPECT_EQ(a.nonlocal.a, b.nonlocal.a);
   EXPECT_EQ(a.nonlocal.b, b.nonlocal.b);
   EXPECT_EQ(a.nonlocal.xi_max, b.nonlocal.xi_max);
+  EXPECT_EQ(a.nonlocal.delta_mu, b.nonlocal.delta_mu);
   EXPECT_EQ(a.nonlocal.tolerance, b.nonlocal.tolerance);
   EXPECT_EQ(a.nonlocal.max_iterations, b.nonlocal.max_iterations);
   EXPECT_EQ(a.orifice.center, b.orifice.center);

@@ -194,6 +194,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadScene{"nonlocal_a_zero", "[nonlocal]\na = 0\n", "x.toml:2", "nonlocal.a", "> 0"},
         BadScene{"nonlocal_b_negative", "[nonlocal]\nb = -1\n", "x.toml:2", "nonlocal.b", "> 0"},
         BadScene{"nonlocal_xi_max_zero", "[nonlocal]\nxi_max = 0\n", "x.toml:2", "nonlocal.xi_max", "> 0"},
+        BadScene{"nonlocal_delta_mu_negative", "[nonlocal]\ndelta_mu = -0.1\n", "x.toml:2", "nonlocal.delta_mu", ">= 0"},
         BadScene{"nonlocal_tolerance_high", "[nonlocal]\ntolerance = 0.5\n", "x.toml:2", "nonlocal.tolerance",
                  "in (0, 0.1]"},
         BadScene{"nonlocal_iterations_zero", "[nonlocal]\nmax_iterations = 0\n", "x.toml:2",

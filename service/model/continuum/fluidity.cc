@@ -13,8 +13,18 @@ LocalFluidity local_fluidity(const NonlocalParams& law, double mu_trial, double 
   const double inertial_rate = std::sqrt(pressure / kSolidDensity);
   if (mu_trial > mu_s) {
     const double c = shear_modulus * dt * inertial_rate / (law.b * pressure);
-    out.mu = (mu_trial + c * mu_s) / (1.0 + c);
-    out.g_loc = inertial_rate * (out.mu - mu_s) / (law.b * out.mu);
+    if (law.delta_mu <= 0) {
+      out.mu = (mu_trial + c * mu_s) / (1.0 + c);
+      out.g_loc = inertial_rate * (out.mu - mu_s) / (law.b * out.mu);
+    } else {
+      // Saturating law: x = mu - mu_s solves x = t - c D x / (D - x) (t = mu_tr - mu_s,
+      // D = delta_mu), i.e. x^2 - (t + D (1 + c)) x + t D = 0; its smaller root
+      // lies in (0, min(t, D)), taken in the form that does not cancel.
+      const double t = mu_trial - mu_s, D = law.delta_mu, sum = t + D * (1.0 + c);
+      const double x = 2.0 * t * D / (sum + std::sqrt(std::max(sum * sum - 4.0 * t * D, 0.0)));
+      out.mu = mu_s + x;
+      out.g_loc = inertial_rate * (D / law.b) * x / ((D - x) * out.mu);
+    }
   }
   out.inv_xi2 = std::max(std::abs(out.mu - mu_s) / (law.a * law.a), 1.0 / (law.xi_max * law.xi_max));
   return out;

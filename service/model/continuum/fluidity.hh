@@ -4,6 +4,7 @@
 //
 //   g - xi^2 lap g = g_loc,
 //   g_loc = sqrt(p / (rho_s d^2)) (mu - mu_s) / (b mu)  for mu > mu_s, else 0,
+//           (by default its saturating form, nonlocal.delta_mu: scene.hh)
 //   xi    = A d / sqrt(|mu - mu_s|), capped at xi_max,
 //
 // with dg/dn = 0 wherever the material ends (walls, base, orifice, free
@@ -38,7 +39,10 @@ struct LocalFluidity {
 /// The implicit local update (xi -> 0): tau = tau_tr - G dt g_loc(mu) mu p with
 /// mu = tau / p, solved for mu; linear in mu since g_loc mu is:
 ///   mu = (mu_tr + c mu_s) / (1 + c),  c = G dt / (b d sqrt(p rho_s))   (mu_tr > mu_s),
-/// mu = mu_tr below mu_s. Then g_loc(mu) and xi(mu). p > 0, in m g / d^2.
+/// mu = mu_tr below mu_s. With law.delta_mu > 0 the saturating law (scene.hh),
+/// g_loc = sqrt(p / rho_s) (D / b) (mu - mu_s) / ((D - mu + mu_s) mu), D = delta_mu,
+/// and mu - mu_s the smaller root of a quadratic, below D. Then g_loc(mu) and
+/// xi(mu). p > 0, in m g / d^2.
 LocalFluidity local_fluidity(const NonlocalParams& law, double mu_trial, double mu_s, double pressure,
                              double shear_modulus, double dt);
 
