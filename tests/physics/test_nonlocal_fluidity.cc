@@ -166,18 +166,25 @@ TEST(NonlocalStress, BelowMuSIsElastic) {
   EXPECT_EQ(solver.state().fluidity[0], 0.0);
 }
 
+/// tau_bar / p after 20 tau of pure shear at inertial number I from rest at
+/// pressure p, with the saturating law's delta_mu (0: the linear law).
+double steady_shear_friction(double inertial, double delta_mu) {
+  PointCase pc;
+  pc.rate = 0.5 * inertial * std::sqrt(pc.p / kRhoS);  // gamma_dot = 2 e
+  Scene scene = nonlocal_patch(pc);
+  scene.nonlocal.delta_mu = delta_mu;
+  ContinuumSolver solver(scene);
+  test::set_uniform_stress(solver, -pc.p * Eigen::Matrix3d::Identity());
+  test::set_node_velocity(solver, [&](double x, double, double z) { return Eigen::Vector3d(pc.rate * x, 0, -pc.rate * z); });
+  solver.state().dt = 0.005;
+  for (int n = 0; n < 4000; ++n) solver.update_stress(true);
+  return shear_stress(stress_matrix(solver.stress(), 0)) / pc.p;
+}
+
 TEST(NonlocalStress, SteadyShearFollowsMuSPlusBI) {
+  const PointCase pc;
   for (double inertial : {0.01, 0.05, 0.2}) {
-    PointCase pc;
-    const double gamma_dot = inertial * std::sqrt(pc.p / kRhoS);
-    pc.rate = 0.5 * gamma_dot;
-    ContinuumSolver solver(nonlocal_patch(pc));
-    test::set_uniform_stress(solver, -pc.p * Eigen::Matrix3d::Identity());
-    test::set_node_velocity(solver,
-                            [&](double x, double, double z) { return Eigen::Vector3d(pc.rate * x, 0, -pc.rate * z); });
-    solver.state().dt = 0.005;
-    for (int n = 0; n < 4000; ++n) solver.update_stress(true);
-    const double mu = shear_stress(stress_matrix(solver.stress(), 0)) / pc.p;
+    const double mu = steady_shear_friction(inertial, 0.0);
     std::printf("I %.3f: tau_bar / p %.9f, mu_s + b I %.9f\n", inertial, mu, pc.mu_s + pc.b * inertial);
     EXPECT_NEAR(mu, pc.mu_s + pc.b * inertial, 1e-8);
   }
@@ -188,21 +195,10 @@ TEST(NonlocalStress, SteadyShearFollowsTheSaturatingLawWithDeltaMu) {
   // starts as mu_s + b I and stays below mu_s + D however fast the shear
   // (Jop et al. 2006; D 0.26 for glass beads). I = 5 would need mu 5.1 under
   // the linear law.
-  const double D = 0.26;
+  const PointCase pc;
+  const double D = 0.26, i0 = D / pc.b;
   for (double inertial : {0.01, 0.2, 1.0, 5.0}) {
-    PointCase pc;
-    const double gamma_dot = inertial * std::sqrt(pc.p / kRhoS);
-    pc.rate = 0.5 * gamma_dot;
-    Scene scene = nonlocal_patch(pc);
-    scene.nonlocal.delta_mu = D;
-    ContinuumSolver solver(scene);
-    test::set_uniform_stress(solver, -pc.p * Eigen::Matrix3d::Identity());
-    test::set_node_velocity(solver,
-                            [&](double x, double, double z) { return Eigen::Vector3d(pc.rate * x, 0, -pc.rate * z); });
-    solver.state().dt = 0.005;
-    for (int n = 0; n < 4000; ++n) solver.update_stress(true);
-    const double mu = shear_stress(stress_matrix(solver.stress(), 0)) / pc.p;
-    const double i0 = D / pc.b, expected = pc.mu_s + D / (i0 / inertial + 1.0);
+    const double mu = steady_shear_friction(inertial, D), expected = pc.mu_s + D / (i0 / inertial + 1.0);
     std::printf("I %.3f: tau_bar / p %.9f, mu_s + D / (I_0 / I + 1) %.9f (linear law %.4f)\n", inertial, mu, expected,
                 pc.mu_s + pc.b * inertial);
     EXPECT_NEAR(mu, expected, 1e-8);
