@@ -3,6 +3,9 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <optional>
+#include <tuple>
+#include <utility>
 #include <vector>
 
 #include <fmt/format.h>
@@ -71,6 +74,10 @@ CLI::App* add_compare_command(CLI::App& app, CompareOptions& o) {
       ->check(CLI::ExistingFile);
   cmd->add_option("--discharge", o.discharge, "DEM discharge file (t N_out N_in_box rate) for the rate error")
       ->check(CLI::ExistingFile);
+  cmd->add_option("--against", o.against,
+                  "Compare with this session's fields and discharge instead of the DEM's, on the DEM file's cells "
+                  "and windows (e.g. the same scene at two grid spacings: does the field converge?)")
+      ->check(CLI::ExistingFile);
   cmd->add_option("--json", o.json, "Write the metrics as JSON to this file");
   cmd->add_option("--from", o.from, "Overall comparison: fields time-averaged over windows with t_start >= T, tau")
       ->capture_default_str();
@@ -86,7 +93,9 @@ CLI::App* add_compare_command(CLI::App& app, CompareOptions& o) {
       "Example (a 20 tau run against the 6 d reference; windows 0-2 .. 18-20):\n"
       "  granflow run config/silo_w40.toml --duration 20 --frame-every 0.1 --out w40.h5\n"
       "  granflow compare w40.h5 --dem config/reference/dem/fields_W40_D6.txt \\\n"
-      "      --discharge config/reference/dem/discharge_W40_D6.txt --until 20 --json w40_compare.json");
+      "      --discharge config/reference/dem/discharge_W40_D6.txt --until 20 --json w40_compare.json\n"
+      "The same run at h = 1.25 against the one at 0.833 (grid convergence), on the DEM's cells:\n"
+      "  granflow compare w40_h125.h5 --against w40_h083.h5 --dem config/reference/dem/fields_W40_D6.txt --until 20");
   return cmd;
 }
 
@@ -99,8 +108,14 @@ int compare_command(const CompareOptions& o) {
   const GridMapping mapping = map_geometry(session.grid(), dem);
   const std::vector<double>& time = session.time();
   const double t_last = time.empty() ? 0.0 : time.back();
-  // A frame's recorded time may pass its nominal time by less than one step.
-  const double tol = session.max_step() + 1e-9;
+  // The reference: the DEM's fields, or another session's on the same cells (--against).
+  std::optional<SessionReader> other;
+  std::optional<GridMapping> other_mapping;
+  if (!o.against.empty()) {
+    other.emplace(o.against);
+    other_mapping = map_geometry(other->grid(), dem);
+  }
+  const std::string reference_name = other ? o.against : o.dem;
 
   // The windows compared: all of the DEM file's, or those ending by --until.
   std::vector<const DemWindow*> selected;
@@ -109,29 +124,37 @@ int compare_command(const CompareOptions& o) {
   if (selected.empty())
     throw UsageError(fmt::format("--until {} selects no DEM window (the first is ({}, {}])", *o.until,
                                  dem.windows.front().t_start, dem.windows.front().t_start + dem.window_length));
-  for (const DemWindow* w : selected)
-    if (w->t_start + dem.window_length > t_last + tol)
+  // One session's fields of window w on the reference cells, and its frame count.
+  const auto window_fields = [&](const SessionReader& s, const std::string& path, const GridMapping& m,
+                                 const DemWindow& w) {
+    const double t_end = w.t_start + dem.window_length;
+    // A frame's recorded time may pass its nominal time by less than one step.
+    const double tol = s.max_step() + 1e-9;
+    const double last = s.time().empty() ? 0.0 : s.time().back();
+    if (t_end > last + tol)
       throw DataError(fmt::format(
           "{}: the session ends at t = {} tau but DEM window ({}, {}] is to be compared ({} windows in {}, the last "
           "ending at {}); run longer or limit the windows with --until",
-          o.session, t_last, w->t_start, w->t_start + dem.window_length, dem.windows.size(), o.dem,
-          dem.windows.back().t_start + dem.window_length));
+          path, last, w.t_start, t_end, dem.windows.size(), o.dem, dem.windows.back().t_start + dem.window_length));
+    WindowAverage avg(m);
+    for (size_t f = 0; f < s.time().size(); ++f)
+      if (s.time()[f] > w.t_start + tol && s.time()[f] <= t_end + tol) avg.add(s.frame(f));
+    if (avg.frames() < o.min_frames)
+      throw DataError(fmt::format("{}: window ({}, {}] has {} session frames, fewer than the {} required "
+                                  "(record with a smaller --frame-every, e.g. 0.1)",
+                                  path, w.t_start, t_end, avg.frames(), o.min_frames));
+    return std::make_pair(avg.frames(), avg.mean());
+  };
 
   std::vector<WindowResult> results;
+  std::vector<std::vector<DemCell>> references;  // per compared window
   for (const DemWindow* w : selected) {
     WindowResult r;
     r.t_start = w->t_start;
     r.t_end = w->t_start + dem.window_length;
-    WindowAverage avg(mapping);
-    for (size_t f = 0; f < time.size(); ++f)
-      if (time[f] > r.t_start + tol && time[f] <= r.t_end + tol) avg.add(session.frame(f));
-    r.frames = avg.frames();
-    if (r.frames < o.min_frames)
-      throw DataError(fmt::format("{}: window ({}, {}] has {} session frames, fewer than the {} required "
-                                  "(record with a smaller --frame-every, e.g. 0.1)",
-                                  o.session, r.t_start, r.t_end, r.frames, o.min_frames));
-    r.model = avg.mean();
-    r.metrics = compare_fields(r.model, w->cells, dem.nx, dem.nz);
+    std::tie(r.frames, r.model) = window_fields(session, o.session, mapping, *w);
+    references.push_back(other ? window_fields(*other, o.against, *other_mapping, *w).second : w->cells);
+    r.metrics = compare_fields(r.model, references.back(), dem.nx, dem.nz);
     results.push_back(std::move(r));
   }
 
@@ -142,7 +165,7 @@ int compare_command(const CompareOptions& o) {
   for (size_t i = 0; i < results.size(); ++i)
     if (results[i].t_start >= o.from - 1e-9) {
       model_steady.push_back(results[i].model);
-      dem_steady.push_back(selected[i]->cells);
+      dem_steady.push_back(references[i]);
       steady_starts.push_back(results[i].t_start);
       steady_frames += results[i].frames;
     }
@@ -153,27 +176,35 @@ int compare_command(const CompareOptions& o) {
       compare_fields(time_average(model_steady), time_average(dem_steady), dem.nx, dem.nz);
 
   // Discharge rates over the same interval for both: [rate_from, end of the session (and of the DEM)].
+  // The reference's cumulative count: the other session's, or the DEM's.
+  std::optional<std::pair<std::vector<double>, std::vector<double>>> reference_count;
+  if (other && !other->discharged().empty()) reference_count.emplace(other->time(), other->discharged());
+  else if (!other && dem_discharge) reference_count.emplace(dem_discharge->time, dem_discharge->n_out);
   std::optional<RateResult> rate;
-  if (dem_discharge && !session.discharged().empty()) {
+  if (reference_count && !session.discharged().empty()) {
     RateResult r;
     r.t_from = o.rate_from;
-    r.t_to = std::min(t_last, dem_discharge->time.back());
+    r.t_to = std::min(t_last, reference_count->first.back());
     r.model = least_squares_slope(time, session.discharged(), r.t_from, r.t_to);
-    r.dem = least_squares_slope(dem_discharge->time, dem_discharge->n_out, r.t_from, r.t_to);
+    r.dem = least_squares_slope(reference_count->first, reference_count->second, r.t_from, r.t_to);
     if (r.model.points >= 2 && r.dem.points >= 2) rate = r;
     else log->warn("discharge: fewer than 2 points in t = {} .. {} tau; no rate comparison", r.t_from, r.t_to);
-  } else if (dem_discharge) {
-    log->warn("{}: no /frames/discharged (a continuum-alone run); no rate comparison", o.session);
+  } else if (reference_count || (other && dem_discharge)) {
+    log->warn("no /frames/discharged in {} (a continuum-alone run); no rate comparison",
+              session.discharged().empty() ? o.session : o.against);
   }
 
   // Table.
-  std::string out = fmt::format("granflow compare: {} against {}\n", o.session, o.dem);
+  std::string out = fmt::format("granflow compare: {} against {}{}\n", o.session, reference_name,
+                                other ? fmt::format(" (on the cells and windows of {})", o.dem) : "");
   if (rate)
-    out += fmt::format("discharge rate (least-squares, t = {:g} .. {:g} tau): model {:.2f}/tau, DEM {:.2f}/tau, "
+    out += fmt::format("discharge rate (least-squares, t = {:g} .. {:g} tau): model {:.2f}/tau, {} {:.2f}/tau, "
                        "relative error {:+.3f}\n",
-                       rate->t_from, rate->t_to, rate->model.slope, rate->dem.slope, rate->relative_error());
+                       rate->t_from, rate->t_to, rate->model.slope, other ? "reference" : "DEM", rate->dem.slope,
+                       rate->relative_error());
   else
-    out += "discharge rate: not compared (needs --discharge and a coupled session)\n";
+    out += fmt::format("discharge rate: not compared (needs {} and a coupled session)\n",
+                       other ? "a coupled --against session" : "--discharge");
   out += fmt::format("{:<12} {:>6} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9}   cells v_mat/v_flow/phi/stress\n",
                      "window", "frames", "v_mat", "v_flow", "phi", "stress", "s_xx", "s_zz", "s_xz");
   for (const WindowResult& r : results)
@@ -184,8 +215,10 @@ int compare_command(const CompareOptions& o) {
 
   if (!o.json.empty()) {
     std::string j = "{\n";
-    j += fmt::format("  \"session\": {},\n  \"dem\": {},\n  \"discharge_file\": {},\n", quoted_string(o.session),
-                     quoted_string(o.dem), o.discharge.empty() ? "null" : quoted_string(o.discharge));
+    j += fmt::format("  \"session\": {},\n  \"dem\": {},\n  \"discharge_file\": {},\n  \"against\": {},\n",
+                     quoted_string(o.session), quoted_string(o.dem),
+                     o.discharge.empty() ? "null" : quoted_string(o.discharge),
+                     other ? quoted_string(o.against) : "null");
     j += fmt::format(
         "  \"grid\": {{\"model_h\": {}, \"reference_cell\": {}, \"model_cells_per_reference_cell\": {}, "
         "\"reference_cells_per_model_cell\": {}, \"ny\": {}}},\n",

@@ -20,6 +20,9 @@ struct CompareOptions {
   std::string session;             ///< session file (HDF5)
   std::string dem;                 ///< DEM fields file
   std::string discharge;           ///< DEM discharge file; empty: no rate comparison
+  /// Another session to compare with instead of the DEM (on the DEM file's
+  /// cells and windows, its discharge instead of the DEM's); empty: the DEM.
+  std::string against;
   std::string json;                ///< JSON output file; empty: none
   double from = 5.0;               ///< overall: windows with t_start >= from, tau
   std::optional<double> until;     ///< compare only windows ending at or before this, tau; default: all

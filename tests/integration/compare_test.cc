@@ -3,10 +3,12 @@
 // finite metrics and a discharge rate within a factor 1.5 of the DEM's; a
 // session shorter than the compared windows, too few frames, and a grid that
 // does not map (h = 2) are errors (65) saying what differs; a coarser grid
-// (h = 5 = 2 x 2.5 d) is compared on every reference cell.
+// (h = 5 = 2 x 2.5 d) is compared on every reference cell; --against compares
+// with another session on the DEM's cells (itself: exactly 0).
 #include <gtest/gtest.h>
 
 #include <string>
+#include <utility>
 
 #include "integration/run_binaries.hh"
 #include "support/temp_dir.hh"
@@ -106,6 +108,40 @@ for k in ("velocity_material", "phi", "stress"):
 )",
                             {json});
   EXPECT_EQ(check.exit_code, 0) << check.err;
+}
+
+TEST(Compare, AgainstAnotherSessionOnTheDemCells) {
+  // --against: the reference is another session's fields on the DEM file's
+  // cells and windows (the grid-convergence check of issue 12). A session
+  // against itself differs by exactly 0; h = 2.5 against h = 5 by more.
+  test::TempDir tmp;
+  const std::string fine = tmp.file("fine.h5"), coarse = tmp.file("coarse.h5"), self = tmp.file("self.json"),
+                    cross = tmp.file("cross.json");
+  for (const auto& [out, h] : {std::pair{fine, "2.5"}, std::pair{coarse, "5"}}) {
+    const auto r = granflow({"run", kW40, "--duration", "2", "--frame-every", "0.1", "--set", "discrete.enabled=false",
+                             "--set", std::string("grid.h=") + h, "--out", out, "-q"});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+  }
+  auto r = granflow({"compare", fine, "--against", fine, "--dem", kFields, "--until", "2", "--from", "0", "--json", self});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("against " + fine), std::string::npos) << r.out;
+  r = granflow({"compare", fine, "--against", coarse, "--dem", kFields, "--until", "2", "--from", "0", "--json", cross});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto check = python(R"(
+import json, math, sys
+s, c = json.load(open(sys.argv[1])), json.load(open(sys.argv[2]))
+assert s["against"] == s["session"] and c["against"].endswith("coarse.h5"), (s["against"], c["against"])
+for k in ("velocity_material", "phi", "stress"):
+    assert s["overall"]["metrics"][k]["value"] == 0 and s["overall"]["metrics"][k]["cells"] > 100, (k, s["overall"])
+    assert c["overall"]["metrics"][k]["value"] > 0 and math.isfinite(c["overall"]["metrics"][k]["value"]), (k, c)
+assert s["discharge"] is None  # continuum-alone sessions count no particles
+)",
+                            {self, cross});
+  EXPECT_EQ(check.exit_code, 0) << check.err;
+  // A session that does not cover the windows is named.
+  r = granflow({"compare", fine, "--against", fine, "--dem", kFields, "--until", "4", "--from", "0"});
+  EXPECT_EQ(r.exit_code, 65) << r.err;
+  EXPECT_NE(r.err.find("session ends at t = 2 tau"), std::string::npos) << r.err;
 }
 
 TEST(Compare, HelpHasAnExample) {
