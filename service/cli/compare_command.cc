@@ -113,7 +113,11 @@ int compare_command(const CompareOptions& o) {
   std::optional<GridMapping> other_mapping;
   if (!o.against.empty()) {
     other.emplace(o.against);
-    other_mapping = map_geometry(other->grid(), dem);
+    try {
+      other_mapping = map_geometry(other->grid(), dem);
+    } catch (const DataError& e) {
+      throw DataError(fmt::format("{} (--against): {}", o.against, e.what()));
+    }
   }
   const std::string reference_name = other ? o.against : o.dem;
 

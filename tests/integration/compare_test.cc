@@ -138,10 +138,17 @@ assert s["discharge"] is None  # continuum-alone sessions count no particles
 )",
                             {self, cross});
   EXPECT_EQ(check.exit_code, 0) << check.err;
-  // A session that does not cover the windows is named.
+  // A session that does not cover the windows is named, and one whose grid does not map.
   r = granflow({"compare", fine, "--against", fine, "--dem", kFields, "--until", "4", "--from", "0"});
   EXPECT_EQ(r.exit_code, 65) << r.err;
   EXPECT_NE(r.err.find("session ends at t = 2 tau"), std::string::npos) << r.err;
+  const std::string odd = tmp.file("odd.h5");
+  r = granflow({"run", kW40, "--duration", "2", "--frame-every", "0.1", "--set", "discrete.enabled=false", "--set",
+                "grid.h=2", "--out", odd, "-q"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  r = granflow({"compare", fine, "--against", odd, "--dem", kFields, "--until", "2", "--from", "0"});
+  EXPECT_EQ(r.exit_code, 65) << r.err;
+  EXPECT_NE(r.err.find(odd + " (--against): grids differ"), std::string::npos) << r.err;
 }
 
 TEST(Compare, HelpHasAnExample) {
