@@ -120,6 +120,8 @@ int compare_command(const CompareOptions& o) {
     }
   }
   const std::string reference_name = other ? o.against : o.dem;
+  if (other && dem_discharge)
+    log->warn("--discharge {} is not used: with --against the reference rate is {}'s", o.discharge, o.against);
 
   // The windows compared: all of the DEM file's, or those ending by --until.
   std::vector<const DemWindow*> selected;
@@ -193,9 +195,10 @@ int compare_command(const CompareOptions& o) {
     r.dem = least_squares_slope(reference_count->first, reference_count->second, r.t_from, r.t_to);
     if (r.model.points >= 2 && r.dem.points >= 2) rate = r;
     else log->warn("discharge: fewer than 2 points in t = {} .. {} tau; no rate comparison", r.t_from, r.t_to);
-  } else if (reference_count || (other && dem_discharge)) {
-    log->warn("no /frames/discharged in {} (a continuum-alone run); no rate comparison",
-              session.discharged().empty() ? o.session : o.against);
+  } else if (reference_count || other) {
+    if (session.discharged().empty() || (other && other->discharged().empty()))
+      log->warn("no /frames/discharged in {} (a continuum-alone run); no rate comparison",
+                session.discharged().empty() ? o.session : o.against);
   }
 
   // Table.
@@ -207,8 +210,8 @@ int compare_command(const CompareOptions& o) {
                        rate->t_from, rate->t_to, rate->model.slope, other ? "reference" : "DEM", rate->dem.slope,
                        rate->relative_error());
   else
-    out += fmt::format("discharge rate: not compared (needs {} and a coupled session)\n",
-                       other ? "a coupled --against session" : "--discharge");
+    out += other ? std::string("discharge rate: not compared (needs two coupled sessions)\n")
+                 : std::string("discharge rate: not compared (needs --discharge and a coupled session)\n");
   out += fmt::format("{:<12} {:>6} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9}   cells v_mat/v_flow/phi/stress\n",
                      "window", "frames", "v_mat", "v_flow", "phi", "stress", "s_xx", "s_zz", "s_xz");
   for (const WindowResult& r : results)

@@ -70,7 +70,7 @@ struct NonlocalParams {
   double xi_max = 10.0;        ///< cap of the cooperativity length xi, d
   /// Delta mu = mu_2 - mu_s of a saturating local law (Jop, Forterre &
   /// Pouliquen 2006: mu(I) = mu_s + Delta mu / (I_0 / I + 1), I_0 = Delta mu / b;
-  /// their glass beads' 0.26, from which the papers' b = 0.26 / 0.279 comes):
+  /// their glass beads' 0.26 with I_0 0.279, whose ratio 0.93 is the papers' b):
   /// steady local flow never needs friction above mu_2. It makes the coupled
   /// discharge converge in h (docs/calibration.md, "A friction that
   /// saturates"). 0: the papers' linear law mu = mu_s + b I, unbounded.

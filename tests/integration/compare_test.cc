@@ -138,10 +138,26 @@ assert s["discharge"] is None  # continuum-alone sessions count no particles
 )",
                             {self, cross});
   EXPECT_EQ(check.exit_code, 0) << check.err;
-  // A session that does not cover the windows is named, and one whose grid does not map.
-  r = granflow({"compare", fine, "--against", fine, "--dem", kFields, "--until", "4", "--from", "0"});
+  // Coupled sessions: the reference rate is the other session's (itself: exactly 0).
+  const std::string coupled = tmp.file("coupled.h5"), longer = tmp.file("longer.h5"), rates = tmp.file("rates.json");
+  for (const auto& [out, duration] : {std::pair{coupled, "2"}, std::pair{longer, "4"}}) {
+    const auto run = granflow({"run", kW40, "--duration", duration, "--frame-every", "0.1", "--out", out, "-q"});
+    ASSERT_EQ(run.exit_code, 0) << run.err;
+  }
+  r = granflow({"compare", coupled, "--against", coupled, "--dem", kFields, "--until", "2", "--from", "0",
+                "--rate-from", "0.5", "--json", rates});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto rate_check = python(R"(
+import json, sys
+d = json.load(open(sys.argv[1]))["discharge"]
+assert d is not None and d["model_rate"] > 0 and d["relative_error"] == 0 and d["dem_points"] == d["model_points"], d
+)",
+                                 {rates});
+  EXPECT_EQ(rate_check.exit_code, 0) << rate_check.err;
+  // A session that does not cover the windows is named (either one), and one whose grid does not map.
+  r = granflow({"compare", longer, "--against", coupled, "--dem", kFields, "--until", "4", "--from", "0"});
   EXPECT_EQ(r.exit_code, 65) << r.err;
-  EXPECT_NE(r.err.find("session ends at t = 2 tau"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find(coupled + ": the session ends at t = 2 tau"), std::string::npos) << r.err;
   const std::string odd = tmp.file("odd.h5");
   r = granflow({"run", kW40, "--duration", "2", "--frame-every", "0.1", "--set", "discrete.enabled=false", "--set",
                 "grid.h=2", "--out", odd, "-q"});

@@ -23,7 +23,8 @@ LocalFluidity local_fluidity(const NonlocalParams& law, double mu_trial, double 
       const double t = mu_trial - mu_s, D = law.delta_mu, sum = t + D * (1.0 + c);
       const double x = 2.0 * t * D / (sum + std::sqrt(std::max(sum * sum - 4.0 * t * D, 0.0)));
       out.mu = mu_s + x;
-      out.g_loc = inertial_rate * (D / law.b) * x / ((D - x) * out.mu);
+      // D - x > 0 for c > 0 (the root lies below D); kept off 0 for a vanishing step.
+      out.g_loc = inertial_rate * (D / law.b) * x / (std::max(D - x, 1e-12 * D) * out.mu);
     }
   }
   out.inv_xi2 = std::max(std::abs(out.mu - mu_s) / (law.a * law.a), 1.0 / (law.xi_max * law.xi_max));

@@ -36,7 +36,7 @@ struct LocalFluidity {
   double inv_xi2 = 0; ///< 1 / xi^2 at that friction, 1/d^2 (at least 1 / xi_max^2)
 };
 
-/// The implicit local update (xi -> 0): tau = tau_tr - G dt g_loc(mu) mu p with
+/// The implicit local update (xi -> 0): tau = tau_tr - G dt g_loc(mu) mu with
 /// mu = tau / p, solved for mu; linear in mu since g_loc mu is:
 ///   mu = (mu_tr + c mu_s) / (1 + c),  c = G dt / (b d sqrt(p rho_s))   (mu_tr > mu_s),
 /// mu = mu_tr below mu_s. With law.delta_mu > 0 the saturating law (scene.hh),
