@@ -165,13 +165,13 @@ int compare_command(const CompareOptions& o) {
   }
 
   // Overall: the fields time-averaged over the windows from --from.
-  std::vector<std::vector<DemCell>> model_steady, dem_steady;
+  std::vector<std::vector<DemCell>> model_steady, reference_steady;
   std::vector<double> steady_starts;
   int steady_frames = 0;
   for (size_t i = 0; i < results.size(); ++i)
     if (results[i].t_start >= o.from - 1e-9) {
       model_steady.push_back(results[i].model);
-      dem_steady.push_back(references[i]);
+      reference_steady.push_back(references[i]);
       steady_starts.push_back(results[i].t_start);
       steady_frames += results[i].frames;
     }
@@ -179,26 +179,31 @@ int compare_command(const CompareOptions& o) {
     throw UsageError(fmt::format("--from {}: no compared window starts at or after it (the last starts at {})",
                                  o.from, results.back().t_start));
   const FieldMetrics overall =
-      compare_fields(time_average(model_steady), time_average(dem_steady), dem.nx, dem.nz);
+      compare_fields(time_average(model_steady), time_average(reference_steady), dem.nx, dem.nz);
 
   // Discharge rates over the same interval for both: [rate_from, end of the session (and of the DEM)].
-  // The reference's cumulative count: the other session's, or the DEM's.
-  std::optional<std::pair<std::vector<double>, std::vector<double>>> reference_count;
-  if (other && !other->discharged().empty()) reference_count.emplace(other->time(), other->discharged());
-  else if (!other && dem_discharge) reference_count.emplace(dem_discharge->time, dem_discharge->n_out);
+  // The reference's cumulative count (times, counts): the other session's, or the DEM's; null: none.
+  const std::vector<double>* reference_time = nullptr;
+  const std::vector<double>* reference_count = nullptr;
+  if (other && !other->discharged().empty()) {
+    reference_time = &other->time();
+    reference_count = &other->discharged();
+  } else if (!other && dem_discharge) {
+    reference_time = &dem_discharge->time;
+    reference_count = &dem_discharge->n_out;
+  }
   std::optional<RateResult> rate;
   if (reference_count && !session.discharged().empty()) {
     RateResult r;
     r.t_from = o.rate_from;
-    r.t_to = std::min(t_last, reference_count->first.back());
+    r.t_to = std::min(t_last, reference_time->back());
     r.model = least_squares_slope(time, session.discharged(), r.t_from, r.t_to);
-    r.dem = least_squares_slope(reference_count->first, reference_count->second, r.t_from, r.t_to);
+    r.dem = least_squares_slope(*reference_time, *reference_count, r.t_from, r.t_to);
     if (r.model.points >= 2 && r.dem.points >= 2) rate = r;
     else log->warn("discharge: fewer than 2 points in t = {} .. {} tau; no rate comparison", r.t_from, r.t_to);
-  } else if (reference_count || other) {
-    if (session.discharged().empty() || (other && other->discharged().empty()))
-      log->warn("no /frames/discharged in {} (a continuum-alone run); no rate comparison",
-                session.discharged().empty() ? o.session : o.against);
+  } else if (reference_count || other) {  // one side counts no particles
+    log->warn("no /frames/discharged in {} (a continuum-alone run); no rate comparison",
+              session.discharged().empty() ? o.session : o.against);
   }
 
   // Table.

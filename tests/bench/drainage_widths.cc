@@ -12,7 +12,7 @@
 #include <CLI/CLI.hpp>
 
 #include "../physics/drainage_profile.hh"
-#include "io/packing_file.hh"
+#include "io/packing_cache.hh"
 #include "io/scene_file.hh"
 #include "model/coupled_model.hh"
 
@@ -28,9 +28,7 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
   try {
     const Scene s = load_scene(scene_path, sets);
-    Particles packing =
-        read_packing_file(s.packing.source, {s.container.width, s.container.depth, s.container.height});
-    CoupledModel model(s, std::move(packing));
+    CoupledModel model(s, initial_packing(s, ""));  // the scene's packing (file, or generated without a cache)
     model.relax_to_equilibrium();
     const std::vector<double> heights = {0.5, 5.5, 10.5};
     test::DownSpeedProfiles profiles(s.container.width, 0.1, heights);

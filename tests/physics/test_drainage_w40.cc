@@ -12,7 +12,7 @@
 
 #include <cmath>
 
-#include "io/packing_file.hh"
+#include "io/packing_cache.hh"
 #include "io/scene_file.hh"
 #include "model/coupled_model.hh"
 #include "drainage_profile.hh"
@@ -22,7 +22,7 @@ namespace {
 
 TEST(DrainageW40, SteadyDischargeNearDemAndWideningFlowZone) {
   const Scene s = load_scene(GRANFLOW_SOURCE_DIR "/config/silo_w40.toml");
-  Particles packing = read_packing_file(s.packing.source, {s.container.width, s.container.depth, s.container.height});
+  Particles packing = initial_packing(s, "");  // the scene's packing file
   ASSERT_EQ(packing.size(), 14784u);
   CoupledModel model(s, std::move(packing));
   model.relax_to_equilibrium();

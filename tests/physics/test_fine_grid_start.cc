@@ -11,7 +11,7 @@
 
 #include <cstdio>
 
-#include "io/packing_file.hh"
+#include "io/packing_cache.hh"
 #include "io/scene_file.hh"
 #include "model/coupled_model.hh"
 
@@ -22,7 +22,7 @@ TEST(FineGridStart, TheDemPileReachesTheInitialEquilibriumAtHOfPoint833) {
   Scene s = load_scene(GRANFLOW_SOURCE_DIR "/config/silo_w40.toml");
   s.grid.h = 2.5 / 3;
   s.numerics.relax_max_steps = 40000;  // three times what it takes
-  CoupledModel model(s, read_packing_file(s.packing.source, {s.container.width, s.container.depth, s.container.height}));
+  CoupledModel model(s, initial_packing(s, ""));  // the scene's packing file
   ASSERT_EQ(model.continuum().grid().nx, 48);
   EquilibriumReport report;
   ASSERT_NO_THROW(report = model.relax_to_equilibrium());
