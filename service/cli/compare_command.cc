@@ -79,6 +79,9 @@ CLI::App* add_compare_command(CLI::App& app, CompareOptions& o) {
                   "and windows (e.g. the same scene at two grid spacings: does the field converge?)")
       ->check(CLI::ExistingFile);
   cmd->add_option("--json", o.json, "Write the metrics as JSON to this file");
+  cmd->add_option("--cells", o.cells,
+                  "Write the overall (time-averaged) fields per reference cell, model beside reference, with each "
+                  "cell's share of the flowing velocity error, as a text table to this file");
   cmd->add_option("--from", o.from, "Overall comparison: fields time-averaged over windows with t_start >= T, tau")
       ->capture_default_str();
   cmd->add_option("--until", o.until,
@@ -94,6 +97,9 @@ CLI::App* add_compare_command(CLI::App& app, CompareOptions& o) {
       "  granflow run config/silo_w40.toml --duration 20 --frame-every 0.1 --out w40.h5\n"
       "  granflow compare w40.h5 --dem config/reference/dem/fields_W40_D6.txt \\\n"
       "      --discharge config/reference/dem/discharge_W40_D6.txt --until 20 --json w40_compare.json\n"
+      "Where the velocity error comes from (cells sorted by their share of it):\n"
+      "  granflow compare w40.h5 --dem config/reference/dem/fields_W40_D6.txt --until 20 --cells w40_cells.txt\n"
+      "  grep -v '^#' w40_cells.txt | sort -g -r -k19 | head\n"
       "The same run at h = 1.25 against the one at 0.833 (grid convergence), on the DEM's cells:\n"
       "  granflow compare w40_h125.h5 --against w40_h083.h5 --dem config/reference/dem/fields_W40_D6.txt --until 20");
   return cmd;
@@ -178,8 +184,9 @@ int compare_command(const CompareOptions& o) {
   if (steady_starts.empty())
     throw UsageError(fmt::format("--from {}: no compared window starts at or after it (the last starts at {})",
                                  o.from, results.back().t_start));
-  const FieldMetrics overall =
-      compare_fields(time_average(model_steady), time_average(reference_steady), dem.nx, dem.nz);
+  const std::vector<DemCell> model_overall = time_average(model_steady);
+  const std::vector<DemCell> reference_overall = time_average(reference_steady);
+  const FieldMetrics overall = compare_fields(model_overall, reference_overall, dem.nx, dem.nz);
 
   // Discharge rates over the same interval for both: [rate_from, end of the session (and of the DEM)].
   // The reference's cumulative count (times, counts): the other session's, or the DEM's; null: none.
@@ -258,6 +265,12 @@ int compare_command(const CompareOptions& o) {
     f << j;
     f.close();
     if (!f) throw OutputError(fmt::format("{}: cannot write the JSON", o.json));
+  }
+  if (!o.cells.empty()) {
+    std::ofstream f(o.cells);
+    f << cell_table(model_overall, reference_overall, dem.nx, dem.nz, dem.cell);
+    f.close();
+    if (!f) throw OutputError(fmt::format("{}: cannot write the cell table", o.cells));
   }
   return 0;
 }

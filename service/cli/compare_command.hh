@@ -24,6 +24,7 @@ struct CompareOptions {
   /// cells and windows, its discharge instead of the DEM's); empty: the DEM.
   std::string against;
   std::string json;                ///< JSON output file; empty: none
+  std::string cells;               ///< per-cell table of the overall fields (cell_table()); empty: none
   double from = 5.0;               ///< overall: windows with t_start >= from, tau
   std::optional<double> until;     ///< compare only windows ending at or before this, tau; default: all
   double rate_from = 5.0;          ///< discharge slope fitted over t >= rate_from, tau

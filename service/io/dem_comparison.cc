@@ -147,6 +147,18 @@ std::vector<DemCell> time_average(const std::vector<std::vector<DemCell>>& windo
   return out;
 }
 
+CellClass classify_cell(const DemCell& m, const DemCell& d, int ix, int iz, int nx) {
+  CellClass c;
+  if (!finite(d.phi)) return c;
+  c.velocity_material = d.phi > kMaterialPhi && finite(d.vx) && finite(d.vz) && finite(m.vx) && finite(m.vz);
+  c.velocity_flowing = c.velocity_material && std::hypot(d.vx, d.vz) > kFlowingSpeed;
+  const bool interior = ix >= 1 && ix <= nx - 2 && iz >= 1 && d.phi > kInteriorPhi;
+  c.phi = interior && finite(m.phi);
+  c.stress = interior && finite(d.sxx) && finite(d.szz) && finite(d.sxz) && finite(m.sxx) && finite(m.szz) &&
+             finite(m.sxz);
+  return c;
+}
+
 FieldMetrics compare_fields(const std::vector<DemCell>& model, const std::vector<DemCell>& dem, int nx, int nz) {
   L2 vmat, vflow, s, sxx, szz, sxz;
   double phi_sum = 0;
@@ -156,15 +168,11 @@ FieldMetrics compare_fields(const std::vector<DemCell>& model, const std::vector
       const size_t q = static_cast<size_t>(iz) * nx + ix;
       const DemCell& m = model[q];
       const DemCell& d = dem[q];
-      if (!finite(d.phi)) continue;
-      if (d.phi > kMaterialPhi && finite(d.vx) && finite(d.vz) && finite(m.vx) && finite(m.vz)) {
-        vmat.add(m.vx, d.vx), vmat.add(m.vz, d.vz), ++vmat.cells;
-        if (std::hypot(d.vx, d.vz) > kFlowingSpeed) vflow.add(m.vx, d.vx), vflow.add(m.vz, d.vz), ++vflow.cells;
-      }
-      const bool interior = ix >= 1 && ix <= nx - 2 && iz >= 1 && d.phi > kInteriorPhi;
-      if (!interior) continue;
-      if (finite(m.phi)) phi_sum += std::abs(m.phi - d.phi), ++phi_cells;
-      if (finite(d.sxx) && finite(d.szz) && finite(d.sxz) && finite(m.sxx) && finite(m.szz) && finite(m.sxz)) {
+      const CellClass c = classify_cell(m, d, ix, iz, nx);
+      if (c.velocity_material) vmat.add(m.vx, d.vx), vmat.add(m.vz, d.vz), ++vmat.cells;
+      if (c.velocity_flowing) vflow.add(m.vx, d.vx), vflow.add(m.vz, d.vz), ++vflow.cells;
+      if (c.phi) phi_sum += std::abs(m.phi - d.phi), ++phi_cells;
+      if (c.stress) {
         s.add(m.sxx, d.sxx), s.add(m.szz, d.szz), s.add(m.sxz, d.sxz), ++s.cells;
         sxx.add(m.sxx, d.sxx), ++sxx.cells;
         szz.add(m.szz, d.szz), ++szz.cells;
@@ -180,6 +188,43 @@ FieldMetrics compare_fields(const std::vector<DemCell>& model, const std::vector
   out.stress_xx = sxx.metric();
   out.stress_zz = szz.metric();
   out.stress_xz = sxz.metric();
+  return out;
+}
+
+std::string cell_table(const std::vector<DemCell>& model, const std::vector<DemCell>& reference, int nx, int nz,
+                       double cell) {
+  // The flowing velocity error's numerator, to give each cell its share.
+  double flowing_sum = 0;
+  const auto squared_error = [](const DemCell& m, const DemCell& d) {
+    return (m.vx - d.vx) * (m.vx - d.vx) + (m.vz - d.vz) * (m.vz - d.vz);
+  };
+  for (int iz = 0; iz < nz; ++iz)
+    for (int ix = 0; ix < nx; ++ix) {
+      const size_t q = static_cast<size_t>(iz) * nx + ix;
+      if (classify_cell(model[q], reference[q], ix, iz, nx).velocity_flowing)
+        flowing_sum += squared_error(model[q], reference[q]);
+    }
+  std::string out =
+      "# granflow compare --cells: the time-averaged fields per reference cell, model (_m) beside the reference "
+      "(_r)\n"
+      "# units: phi; v sqrt(g d); stress m g / d^2, compressive positive. flowing / interior: the cell counts in "
+      "the\n"
+      "# velocity_flowing / phi and stress metrics; v_share: its part of the flowing velocity error's sum of "
+      "squares\n"
+      "# (the shares add up to 1; nan outside the flowing cells)\n"
+      "# ix iz x z phi_m phi_r vx_m vx_r vz_m vz_r sxx_m sxx_r szz_m szz_r sxz_m sxz_r flowing interior v_share\n";
+  for (int iz = 0; iz < nz; ++iz)
+    for (int ix = 0; ix < nx; ++ix) {
+      const size_t q = static_cast<size_t>(iz) * nx + ix;
+      const DemCell& m = model[q];
+      const DemCell& r = reference[q];
+      const CellClass c = classify_cell(m, r, ix, iz, nx);
+      const double share = c.velocity_flowing && flowing_sum > 0 ? squared_error(m, r) / flowing_sum : kNaN;
+      out += fmt::format("{} {} {:g} {:g} {:.6g} {:.6g} {:.6g} {:.6g} {:.6g} {:.6g} {:.6g} {:.6g} {:.6g} {:.6g} "
+                         "{:.6g} {:.6g} {} {} {:.6g}\n",
+                         ix, iz, (ix + 0.5) * cell, (iz + 0.5) * cell, m.phi, r.phi, m.vx, r.vx, m.vz, r.vz, m.sxx,
+                         r.sxx, m.szz, r.szz, m.sxz, r.sxz, int(c.velocity_flowing), int(c.phi), share);
+    }
   return out;
 }
 

@@ -85,10 +85,25 @@ struct FieldMetrics {
   Metric stress_xx, stress_zz, stress_xz;  ///< relative L2 of each component
 };
 
+/// Which metrics reference cell (ix, iz) of an nx-wide grid counts in, for the
+/// model value m and the reference d (docs/compare.md, "Metrics").
+struct CellClass {
+  bool velocity_material = false;  ///< DEM phi > 0.3, both velocities finite
+  bool velocity_flowing = false;   ///< also DEM speed > 0.05
+  bool phi = false;                ///< interior (not touching a side wall or the base, DEM phi > 0.5), model phi finite
+  bool stress = false;             ///< interior, all six stresses finite
+};
+CellClass classify_cell(const DemCell& m, const DemCell& d, int ix, int iz, int nx);
+
 /// Compares model fields with DEM fields on the same nx x nz reference cells
 /// (both compressive positive). Cells with NaN in the DEM (or the model) are
 /// skipped. Interior: ix 1 .. nx-2, iz >= 1.
 FieldMetrics compare_fields(const std::vector<DemCell>& model, const std::vector<DemCell>& dem, int nx, int nz);
+
+/// The two fields side by side per reference cell (cells `cell` d wide), as
+/// text (docs/compare.md, "--cells"): where an error comes from.
+std::string cell_table(const std::vector<DemCell>& model, const std::vector<DemCell>& reference, int nx, int nz,
+                       double cell);
 
 /// A least-squares straight-line fit of n(t) over t_from <= t <= t_to.
 struct RateFit {

@@ -4,7 +4,8 @@
 // session shorter than the compared windows, too few frames, and a grid that
 // does not map (h = 2) are errors (65) saying what differs; a coarser grid
 // (h = 5 = 2 x 2.5 d) is compared on every reference cell; --against compares
-// with another session on the DEM's cells (itself: exactly 0).
+// with another session on the DEM's cells (itself: exactly 0); --cells writes
+// the overall fields per cell, from which the flowing velocity error recomputes.
 #include <gtest/gtest.h>
 
 #include <string>
@@ -29,8 +30,9 @@ TEST(Compare, SiloW40AgainstDem) {
   auto r = granflow({"run", kW40, "--duration", "6", "--frame-every", "0.1", "--out", h5, "-q"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
 
+  const std::string cells = tmp.file("cells.txt");
   r = granflow({"compare", h5, "--dem", kFields, "--discharge", kDischarge, "--until", "6", "--from", "4", "--json",
-                json});
+                json, "--cells", cells});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("discharge rate"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("avg 4-6"), std::string::npos) << r.out;
@@ -49,8 +51,27 @@ d = j["discharge"]
 assert 60 < d["dem_rate"] < 90, d
 assert 1 / 1.5 < d["model_rate"] / d["dem_rate"] < 1.5, d
 assert abs(d["relative_error"] - (d["model_rate"] / d["dem_rate"] - 1)) < 1e-4, d
+# The cell table (--cells) holds the overall fields: the flowing velocity error
+# recomputed from its columns is the JSON's, and the shares add up to 1.
+rows = [l.split() for l in open(sys.argv[2]) if not l.startswith("#")]
+assert len(rows) == 16 * 20, len(rows)
+num = den = shares = 0.0
+flowing = 0
+for r in rows:
+    if r[16] != "1":
+        assert r[18] == "nan", r
+        continue
+    vx_m, vx_r, vz_m, vz_r = map(float, r[6:10])
+    num += (vx_m - vx_r) ** 2 + (vz_m - vz_r) ** 2
+    den += vx_r ** 2 + vz_r ** 2
+    shares += float(r[18])
+    flowing += 1
+v = j["overall"]["metrics"]["velocity_flowing"]
+assert flowing == v["cells"], (flowing, v)
+assert abs(math.sqrt(num / den) - v["value"]) < 1e-4, (math.sqrt(num / den), v)
+assert abs(shares - 1) < 1e-4, shares
 )",
-                            {json});
+                            {json, cells});
   EXPECT_EQ(check.exit_code, 0) << check.err;
 
   // All 15 DEM windows (to 30 tau) without --until: the session is too short.

@@ -6,7 +6,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <sstream>
 #include <string>
+#include <vector>
 
 #include "io/dem_comparison.hh"
 #include "model/errors.hh"
@@ -119,6 +121,54 @@ TEST(DemComparison, SlowAndWallCellsAreLeftOut) {
   EXPECT_EQ(e.velocity_flowing.cells, kNx * 15 - 1);
   EXPECT_EQ(e.phi.value, 0);
   EXPECT_EQ(e.stress.value, 0);
+}
+
+TEST(DemComparison, TheCellTableGivesEachFlowingCellItsShareOfTheVelocityError) {
+  const auto d = dem_fields();
+  auto m = d;
+  m[2 * kNx + 8].vz += 0.3;  // a flowing cell: 0.09 of the 0.10 sum of squares
+  m[6 * kNx + 3].vx += 0.1;  // another: 0.01
+  m[17 * kNx + 5].phi = 0.4; // above the material: in no metric
+  std::istringstream table(cell_table(m, d, kNx, kNz, 2.5));
+  std::string line;
+  int rows = 0;
+  double share_sum = 0;
+  while (std::getline(table, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    // ix iz x z, 12 field values, flowing interior share (std::stod reads "nan").
+    std::istringstream row(line);
+    std::vector<double> col;
+    for (std::string token; row >> token;) col.push_back(std::stod(token));
+    ASSERT_EQ(col.size(), 19u) << line;
+    const int ix = int(col[0]), iz = int(col[1]), flowing = int(col[16]), interior = int(col[17]);
+    const double x = col[2], z = col[3], share = col[18];
+    const double* v = &col[4];
+    EXPECT_EQ(ix, rows % kNx) << line;
+    EXPECT_EQ(iz, rows / kNx) << line;
+    EXPECT_DOUBLE_EQ(x, (ix + 0.5) * 2.5);
+    EXPECT_DOUBLE_EQ(z, (iz + 0.5) * 2.5);
+    const DemCell& mc = m[iz * kNx + ix];
+    const DemCell& dc = d[iz * kNx + ix];
+    EXPECT_NEAR(v[0], mc.phi, 1e-5) << line;
+    EXPECT_NEAR(v[1], dc.phi, 1e-5) << line;
+    if (iz < 15) {
+      EXPECT_NEAR(v[4], mc.vz, 1e-5) << line;
+    }
+    EXPECT_NEAR(v[7], dc.sxx, 1e-4) << line;
+    const CellClass c = classify_cell(mc, dc, ix, iz, kNx);
+    EXPECT_EQ(flowing, int(c.velocity_flowing)) << line;
+    EXPECT_EQ(interior, int(c.phi)) << line;
+    if (!flowing) {
+      EXPECT_TRUE(std::isnan(share)) << line;
+    } else {
+      share_sum += share;
+      const double expected = ix == 8 && iz == 2 ? 0.9 : (ix == 3 && iz == 6 ? 0.1 : 0.0);
+      EXPECT_NEAR(share, expected, 1e-5) << line;
+    }
+    ++rows;
+  }
+  EXPECT_EQ(rows, kNx * kNz);
+  EXPECT_NEAR(share_sum, 1.0, 1e-5);
 }
 
 TEST(DemComparison, CauchyEqualToMinusDemGivesZeroOnFinerGrids) {
