@@ -4,6 +4,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstring>
@@ -28,6 +29,9 @@ namespace {
 /// kTensor6FromSession[k] (session order xx yy zz yz xz xy).
 constexpr hsize_t kTensor6FromSession[6] = {0, 5, 4, 1, 3, 2};
 constexpr int kDeflateLevel = 1;
+/// Bytes of velocity and stress read from the session at once (whole frames, at
+/// least one), into buffers kept: page faults cost more than the reads' calls.
+constexpr hsize_t kReadBlockBytes = 1 << 20;
 
 
 /// An HDF5 C call's result; a negative one becomes H5::Exception (caught by the guards).
@@ -194,25 +198,24 @@ void create_virtual(H5::Group& group, const std::string& name, const H5::PredTyp
   group.createDataSet(name, type, target, props);
 }
 
-/// A compressed dataset of one frame's values (`dims`, float32).
+/// A dataset of one frame's values (`dims`, float32), uncompressed: deflate (a
+/// 270 kB zlib stream set up per dataset) took 3/4 of writing them, for 1.4:1.
 void write_floats(H5::Group& group, const std::string& name, const std::vector<hsize_t>& dims,
                   const std::vector<float>& values) {
   H5::DataSpace space(int(dims.size()), dims.data());
-  H5::DSetCreatPropList props;
-  props.setChunk(int(dims.size()), dims.data());
-  props.setShuffle();
-  props.setDeflate(kDeflateLevel);
-  group.createDataSet(name, H5::PredType::IEEE_F32LE, space, props).write(values.data(), H5::PredType::NATIVE_FLOAT);
+  group.createDataSet(name, H5::PredType::IEEE_F32LE, space).write(values.data(), H5::PredType::NATIVE_FLOAT);
 }
 
-/// Reads frame `k` of a [T][nz][ny][nx][components] float dataset.
-void read_frame(const H5::DataSet& ds, const SessionLayout& s, hsize_t k, hsize_t components, std::vector<float>& out) {
-  const std::vector<hsize_t> start{k, 0, 0, 0, 0}, count{1, hsize_t(s.nz), hsize_t(s.ny), hsize_t(s.nx), components};
+/// Reads frames `first` .. `first + n - 1` of a [T][nz][ny][nx][components] float
+/// dataset into `out`, through a memory space of the selection's own shape (with a
+/// flat one HDF5 maps the chunks element by element).
+void read_frames(const H5::DataSet& ds, const SessionLayout& s, hsize_t first, hsize_t n, hsize_t components,
+                 std::vector<float>& out) {
+  const hsize_t start[5] = {first, 0, 0, 0, 0}, count[5] = {n, hsize_t(s.nz), hsize_t(s.ny), hsize_t(s.nx), components};
   H5::DataSpace file_space = ds.getSpace();
-  file_space.selectHyperslab(H5S_SELECT_SET, count.data(), start.data());
-  out.resize(s.cells() * components);
-  const hsize_t n = out.size();
-  const H5::DataSpace mem(1, &n);
+  file_space.selectHyperslab(H5S_SELECT_SET, count, start);
+  out.resize(n * s.cells() * components);
+  const H5::DataSpace mem(5, count);
   ds.read(out.data(), H5::PredType::NATIVE_FLOAT, mem, file_space);
 }
 
@@ -269,9 +272,12 @@ void write_companion(const std::string& path, const H5::H5File& session, const S
   const hsize_t nz = s.nz, ny = s.ny, nx = s.nx;
   H5::H5File out = hdf5_guard(path, "cannot create the XDMF companion", [&] {
     // HDF5 1.10 format (virtual datasets need it anyway): compact headers and
-    // single-chunk indexes keep the thousands of small datasets small.
+    // single-chunk indexes keep the thousands of small datasets small. Each
+    // dataset leaves the metadata cache when closed: kept, their decoded virtual
+    // layouts grew the heap by 25 MB, page by page.
     H5::FileAccPropList access;
     access.setLibverBounds(H5F_LIBVER_V110, H5F_LIBVER_V110);
+    checked(H5Pset_evict_on_close(access.getId(), true), "H5Pset_evict_on_close");
     return H5::H5File(path, H5F_ACC_TRUNC, H5::FileCreatPropList::DEFAULT, access);
   });
   H5::DataSet velocity_ds, stress_ds;
@@ -280,17 +286,24 @@ void write_companion(const std::string& path, const H5::H5File& session, const S
     stress_ds = session.openDataSet("/frames/stress");
     return 0;
   });
+  const hsize_t frames = s.time.size(), block = std::max<hsize_t>(1, kReadBlockBytes / (s.cells() * 9 * sizeof(float)));
   std::vector<float> velocity, stress, speed(s.cells()), pressure(s.cells());
-  for (hsize_t k = 0; k < s.time.size(); ++k) {
-    hdf5_read_guard(session_path, fmt::format("reading frame {}", k), [&] {
-      read_frame(velocity_ds, s, k, 3, velocity);
-      read_frame(stress_ds, s, k, 6, stress);
-      return 0;
-    });
+  for (hsize_t k = 0; k < frames; ++k) {
+    const hsize_t first = k - k % block;  // the block holding frame k
+    if (k == first) {
+      const hsize_t n = std::min(block, frames - first);
+      hdf5_read_guard(session_path, fmt::format("reading frames {} to {}", first, first + n - 1), [&] {
+        read_frames(velocity_ds, s, first, n, 3, velocity);
+        read_frames(stress_ds, s, first, n, 6, stress);
+        return 0;
+      });
+    }
+    const float* v = velocity.data() + (k - first) * s.cells() * 3;
+    const float* sigma = stress.data() + (k - first) * s.cells() * 6;
     for (hsize_t c = 0; c < s.cells(); ++c) {
-      const double vx = velocity[3 * c], vy = velocity[3 * c + 1], vz = velocity[3 * c + 2];
+      const double vx = v[3 * c], vy = v[3 * c + 1], vz = v[3 * c + 2];
       speed[c] = float(std::sqrt(vx * vx + vy * vy + vz * vz));
-      pressure[c] = float(-(double(stress[6 * c]) + stress[6 * c + 1] + stress[6 * c + 2]) / 3.0);
+      pressure[c] = float(-(double(sigma[6 * c]) + sigma[6 * c + 1] + sigma[6 * c + 2]) / 3.0);
     }
     hdf5_guard(path, fmt::format("writing frame {} of the XDMF companion", k), [&] {
       H5::Group g = out.createGroup(fmt::format("/frame_{}", k));
@@ -315,8 +328,7 @@ void write_companion(const std::string& path, const H5::H5File& session, const S
       return 0;
     });
   }
-  if (!s.particles) return;
-  hdf5_guard(path, "writing the particle snapshots of the XDMF companion", [&] {
+  if (s.particles) hdf5_guard(path, "writing the particle snapshots of the XDMF companion", [&] {
     // Vertex numbers 0 .. Nmax-1: each snapshot's Polyvertex connectivity is its first n.
     const hsize_t rows = s.id_dims[1];
     std::vector<int64_t> numbers(rows);
