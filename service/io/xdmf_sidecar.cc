@@ -198,12 +198,17 @@ void create_virtual(H5::Group& group, const std::string& name, const H5::PredTyp
   group.createDataSet(name, type, target, props);
 }
 
-/// A dataset of one frame's values (`dims`, float32), uncompressed: deflate (a
-/// 270 kB zlib stream set up per dataset) took 3/4 of writing them, for 1.4:1.
+/// A compressed dataset of one frame's values (`dims`, float32). Deflate is
+/// about a fifth of the sidecar's time (zlib set up per dataset) for 1.4:1; kept
+/// for the daemon's long recordings, whose sidecars it keeps small.
 void write_floats(H5::Group& group, const std::string& name, const std::vector<hsize_t>& dims,
                   const std::vector<float>& values) {
   H5::DataSpace space(int(dims.size()), dims.data());
-  group.createDataSet(name, H5::PredType::IEEE_F32LE, space).write(values.data(), H5::PredType::NATIVE_FLOAT);
+  H5::DSetCreatPropList props;
+  props.setChunk(int(dims.size()), dims.data());
+  props.setShuffle();
+  props.setDeflate(kDeflateLevel);
+  group.createDataSet(name, H5::PredType::IEEE_F32LE, space, props).write(values.data(), H5::PredType::NATIVE_FLOAT);
 }
 
 /// Reads frames `first` .. `first + n - 1` of a [T][nz][ny][nx][components] float
