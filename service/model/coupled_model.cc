@@ -126,10 +126,10 @@ void CoupledModel::discrete_step() {
   {
     ScopedPhase phase(timings_, phase_relax_);
     relaxation_.set_walls(walls());
-    const RelaxationParams params{discrete_.relaxation, discrete_.sweeps, 0.0};
-    const RelaxationReport report =
-        discrete_.skip_rest ? relaxation_.relax(particles_, params, active_) : relaxation_.relax(particles_, params);
-    max_overlap_ = report.max_overlap_after;
+    const RelaxationParams params{discrete_.relaxation, discrete_.sweeps, 0.0, /*measure_after=*/false};
+    if (discrete_.skip_rest) relaxation_.relax(particles_, params, active_);
+    else relaxation_.relax(particles_, params);
+    max_overlap_known_ = false;
   }
   {
     ScopedPhase phase(timings_, phase_deposit_);
@@ -265,8 +265,23 @@ void CoupledModel::remove_discharged() {
 void CoupledModel::recycle(size_t n) {
   const WallGeometry w = walls();
   const double d = particles_.diameter[n], r = 0.5 * d;
-  const double x = r + next_uniform(recycle_state_) * (w.width - d);
-  const double y = next_uniform(recycle_state_) * w.depth;
+  // Random spots on the pile: the first where the particle touches no other
+  // (not even one left above the material), else the last one drawn; the
+  // relaxation separates what is left.
+  constexpr int kTries = 8;
+  double x = 0, y = 0, z = 0;
+  for (int attempt = 0; attempt < kTries; ++attempt) {
+    x = r + next_uniform(recycle_state_) * (w.width - d);
+    y = next_uniform(recycle_state_) * w.depth;
+    z = std::min(landing_height(n, x, y) + 1e-3, scene_.container.height - r);
+    if (!touches_another(n, x, y, z)) break;
+  }
+  particles_.x[n] = x, particles_.y[n] = y, particles_.z[n] = z;
+  particles_.id[n] = next_id_++;
+}
+
+double CoupledModel::landing_height(size_t n, double x, double y) const {
+  const double d = particles_.diameter[n], depth = walls().depth;
   // The continuum's free surface above (x, y): the zero of the level set in the
   // highest cell of the column inside the material (the base if none is).
   const Grid& g = continuum_.grid();
@@ -284,17 +299,39 @@ void CoupledModel::recycle(size_t n) {
   // ignoring particles more than a diameter above the surface (left behind
   // above the material, they would otherwise stack recycled particles into a
   // column that grows out of the container).
-  double z = r;
+  double z = 0.5 * d;
   for (size_t p = 0; p < particles_.size(); ++p) {
     if (p == n || particles_.z[p] > surface + 1.0) continue;
     double ry = std::abs(particles_.y[p] - y);
-    ry = std::min(ry, w.depth - ry);
+    ry = std::min(ry, depth - ry);
     const double rx = particles_.x[p] - x, contact = 0.5 * (particles_.diameter[p] + d);
     const double rho2 = rx * rx + ry * ry;
     if (rho2 < contact * contact) z = std::max(z, particles_.z[p] + std::sqrt(contact * contact - rho2));
   }
-  particles_.x[n] = x, particles_.y[n] = y, particles_.z[n] = std::min(z + 1e-3, scene_.container.height - r);
-  particles_.id[n] = next_id_++;
+  return z;
+}
+
+bool CoupledModel::touches_another(size_t n, double x, double y, double z) const {
+  const double d = particles_.diameter[n], depth = walls().depth;
+  for (size_t p = 0; p < particles_.size(); ++p) {
+    if (p == n) continue;
+    double ry = std::abs(particles_.y[p] - y);
+    ry = std::min(ry, depth - ry);
+    const double rx = particles_.x[p] - x, rz = particles_.z[p] - z, contact = 0.5 * (particles_.diameter[p] + d);
+    if (rx * rx + ry * ry + rz * rz < contact * contact) return true;
+  }
+  return false;
+}
+
+double CoupledModel::max_overlap() const {
+  if (!max_overlap_known_) {
+    // The particles as the last discrete step left them, counted as its
+    // relaxation counts (a particle it did not relax only against one it did).
+    max_overlap_ = discrete_.skip_rest ? relaxation_.measure(particles_, active_).max_overlap
+                                       : relaxation_.measure(particles_).max_overlap;
+    max_overlap_known_ = true;
+  }
+  return max_overlap_;
 }
 
 ModelState CoupledModel::capture() const {
@@ -312,7 +349,7 @@ ModelState CoupledModel::capture() const {
   d.initial_count = std::int64_t(initial_count_);
   d.discharged = discharged_;
   d.discharge_record = discharge_record_;
-  d.max_overlap = max_overlap_;
+  d.max_overlap = max_overlap();
   d.last_active = std::int64_t(last_active_);
   d.recycle_state = recycle_state_;
   d.next_id = next_id_;
@@ -346,6 +383,7 @@ void CoupledModel::restore(const ModelState& m) {
   discharged_ = d.discharged;
   discharge_record_ = d.discharge_record;
   max_overlap_ = d.max_overlap;
+  max_overlap_known_ = true;
   last_active_ = size_t(d.last_active);
   recycle_state_ = d.recycle_state;
   next_id_ = d.next_id;

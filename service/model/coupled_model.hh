@@ -67,7 +67,10 @@ class CoupledModel {
   long discharged() const { return discharged_; }  ///< particles that left through the orifice
   /// (time, cumulative discharged count) at each discrete step that removed any.
   const std::vector<std::pair<double, long>>& discharge_record() const { return discharge_record_; }
-  double max_overlap() const { return max_overlap_; }  ///< after the last relaxation, d
+  /// Largest overlap of the particles after the last discrete step, d (its
+  /// relaxation, the discharge). Measured when first asked after that step: the
+  /// relaxation leaves out its measuring pass, which most runs never read.
+  double max_overlap() const;
   /// Particles relaxed at the last discrete step (the rest only advected or left alone).
   size_t last_active() const { return last_active_; }
   /// What the bounds changed since t = 0: the continuum's phi clamps and the
@@ -110,6 +113,11 @@ class CoupledModel {
   void remove_discharged();
   /// Puts particle n back on the free surface at a pseudo-random x.
   void recycle(size_t n);
+  /// Lowest height, d, at which particle n at (x, y) rests on the pile (the
+  /// particles below the continuum's surface there) without touching it.
+  double landing_height(size_t n, double x, double y) const;
+  /// Particle n centred at (x, y, z), d, would touch another particle.
+  bool touches_another(size_t n, double x, double y, double z) const;
   /// Deposits phi and feeds it to the continuum (and the surface nudge).
   void deposit(double nudge);
 
@@ -117,7 +125,7 @@ class CoupledModel {
   DiscreteParams discrete_;
   ContinuumSolver continuum_;
   Particles particles_;
-  OverlapRelaxation relaxation_;
+  mutable OverlapRelaxation relaxation_;  ///< mutable: max_overlap() measures with it on demand
   LandingSurface landing_;             ///< the carried particles falling ones land on (rebuilt when any falls)
   std::unique_ptr<WorkerPool> pool_;   ///< the discrete step's threads (null: the caller's only)
   PhaseTimings timings_;
@@ -143,7 +151,8 @@ class CoupledModel {
   size_t initial_count_ = 0;
   long discharged_ = 0;
   std::vector<std::pair<double, long>> discharge_record_;
-  double max_overlap_ = 0.0;
+  mutable double max_overlap_ = 0.0;   ///< d, valid when max_overlap_known_
+  mutable bool max_overlap_known_ = true;
   size_t last_active_ = 0;
   std::uint64_t recycle_state_;        ///< PRNG state of the recycling positions
   std::int64_t next_id_ = 0;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "model/verify.hh"
 
@@ -204,6 +205,10 @@ RelaxationReport OverlapRelaxation::relax(Particles& p, const RelaxationParams& 
       }
     });
     ++report.sweeps;
+    if (!params.measure_after && report.sweeps == params.sweeps) {
+      report.max_overlap_after = report.badness_after = std::numeric_limits<double>::quiet_NaN();
+      break;
+    }
   }
   store(p);
   return report;

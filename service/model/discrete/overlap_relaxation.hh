@@ -56,6 +56,10 @@ struct RelaxationParams {
   double a = 0.8;          ///< fraction of each overlap removed per sweep (spot model: 0.8), 0 < a <= 1
   int sweeps = 10;         ///< at most this many sweeps
   double tolerance = 0.0;  ///< stop early once the largest overlap is <= this, d (0: do all sweeps)
+  /// After the last sweep, a pass measures what it left (the report's
+  /// max_overlap_after, badness_after). false: that pass is skipped when all
+  /// the sweeps ran (those two are then NaN; measure() gives them on demand).
+  bool measure_after = true;
 };
 
 /// What one relax() call did. Overlaps include the wall overlaps; contacts with
@@ -64,9 +68,9 @@ struct RelaxationReport {
   int sweeps = 0;                 ///< sweeps applied
   long contacts_before = 0;       ///< overlapping pairs + wall contacts before the first sweep
   double max_overlap_before = 0;  ///< largest overlap before the first sweep, d
-  double max_overlap_after = 0;   ///< largest overlap after the last sweep, d
+  double max_overlap_after = 0;   ///< largest overlap after the last sweep, d (NaN: not measured)
   double badness_before = 0;      ///< sum of squared overlaps ("packing badness") before, d^2
-  double badness_after = 0;       ///< the same after the last sweep, d^2
+  double badness_after = 0;       ///< the same after the last sweep, d^2 (NaN: not measured)
 };
 
 /// Overlap and badness of one configuration (no displacement).
