@@ -19,6 +19,7 @@
 #include "run/threads_option.hh"
 #include "io/scene_file.hh"
 #include "io/session_writer.hh"
+#include "io/session_writer_thread.hh"
 #include "io/xdmf_sidecar.hh"
 #include "run/run_model.hh"
 #include "model/errors.hh"
@@ -46,17 +47,17 @@ class Stopwatch {
   Clock::time_point start_ = Clock::now();
 };
 
-void record_frame(SessionWriter& writer, const RunModel& model) {
+void record_frame(SessionWriterThread& writer, const RunModel& model) {
   std::vector<double> velocity;
   writer.append(model.frame(velocity));
-  logger("io")->debug("frame {} at t = {:.6g} tau (step {})", writer.frames() - 1, model.time(),
+  logger("io")->debug("frame {} at t = {:.6g} tau (step {})", writer.frames_queued() - 1, model.time(),
                       model.continuum().steps());
 }
 
-void record_particles(SessionWriter& writer, const RunModel& model) {
+void record_particles(SessionWriterThread& writer, const RunModel& model) {
   writer.append_particles(model.time(), model.continuum().steps(), *model.particles());
-  logger("io")->debug("particle snapshot {} at t = {:.6g} tau ({} particles)", writer.snapshots() - 1, model.time(),
-                      model.particles_in());
+  logger("io")->debug("particle snapshot {} at t = {:.6g} tau ({} particles)", writer.snapshots_queued() - 1,
+                      model.time(), model.particles_in());
 }
 
 std::string phases_text(const std::vector<std::pair<std::string, double>>& phases) {
@@ -72,7 +73,7 @@ std::string particle_counts(const RunModel& model) {
 
 /// The stepping part of a run, from the model's construction (or restore) on; fills `summary`.
 void run_model(const RunOptions& o, const Scene& scene, RunSummary& summary, std::unique_ptr<RunModel>& model,
-               std::unique_ptr<SessionWriter>& writer) {
+               std::unique_ptr<SessionWriterThread>& writer) {
   auto log = logger("model");
   if (!model) {
     model = make_run_model(scene);
@@ -128,7 +129,9 @@ void run_model(const RunOptions& o, const Scene& scene, RunSummary& summary, std
       if (const char* user = std::getenv("USER"); user && *user) recording.author = user;
       recording.creator_version = GRANFLOW_VERSION;
     }
-    writer = std::make_unique<SessionWriter>(o.out, g, scene_to_toml(scene), model->coupled() ? &recording : nullptr);
+    // Written on a thread of its own: the frames' compression overlaps with the stepping.
+    writer = std::make_unique<SessionWriterThread>(
+        std::make_unique<SessionWriter>(o.out, g, scene_to_toml(scene), model->coupled() ? &recording : nullptr));
     logger("io")->info("recording to {} every {:g} tau{}", o.out, o.frame_every,
                        snapshot_every > 0 ? fmt::format(", particles every {:g} tau", snapshot_every) : "");
     record_frame(*writer, *model);
@@ -266,7 +269,7 @@ int run_command(const RunOptions& o) {
   RunSummary summary;
   summary.scene = scene.name;
   if (!o.out.empty()) summary.out = o.out;
-  std::unique_ptr<SessionWriter> writer;
+  std::unique_ptr<SessionWriterThread> writer;
   std::exception_ptr failure;
   try {
     run_model(o, scene, summary, model, writer);
@@ -279,7 +282,10 @@ int run_command(const RunOptions& o) {
   std::signal(SIGTERM, SIG_DFL);
 
   summary.wall_seconds = wall.seconds();
-  if (writer) summary.frames = writer->frames(), summary.snapshots = writer->snapshots();
+  if (writer) {
+    writer->wait_written();  // the frames queued when the run stopped are on disk too
+    summary.frames = writer->frames(), summary.snapshots = writer->snapshots();
+  }
   writer.reset();  // close the session (the frames written so far stay) before reporting
   if (summary.frames > 0) {
     // The ParaView sidecar of what was recorded, also after a failure or an interrupt.

@@ -95,18 +95,7 @@ void SessionRecorder::tick(const RunModel& model, bool model_ok, Clock::time_poi
     next_frame_ = now;
   }
   if (frame_due || reset) {
-    FrameItem f;
-    const FrameView v = model.frame(velocity_scratch_);
-    f.wall = wall_now();
-    f.time = v.time;
-    f.step = v.step;
-    f.discharged = v.discharged;
-    f.particles_in = v.particles_in;
-    f.phi.assign(v.phi.begin(), v.phi.end());
-    f.velocity.assign(v.velocity.begin(), v.velocity.end());
-    f.stress.assign(v.stress.begin(), v.stress.end());
-    f.surface.assign(v.surface.begin(), v.surface.end());
-    f.solid.assign(v.solid.begin(), v.solid.end());
+    FrameItem f{wall_now(), OwnedFrame::copy_of(model.frame(velocity_scratch_))};
     if (push(std::move(f), true))
       logger("io")->debug("handed frame {} (t = {:.6g} tau) to the recording", ++frames_handed_, time);
     next_frame_ = std::max(next_frame_ + frame_period_, now);
@@ -288,23 +277,13 @@ void SessionRecorder::write_frame(const FrameItem& f) {
     if (too_big || too_long) next_part();
   }
   if (!ensure_open()) return;
-  FrameView v;
-  v.time = f.time;
-  v.step = f.step;
-  v.discharged = f.discharged;
-  v.particles_in = f.particles_in;
-  v.phi = f.phi;
-  v.velocity = f.velocity;
-  v.stress = f.stress;
-  v.surface = f.surface;
-  v.solid = f.solid;
   const auto start = Clock::now();
-  writer_->append(v, f.wall);
+  writer_->append(f.frame.view(), f.wall);
   write_seconds_ += std::chrono::duration<double>(Clock::now() - start).count();
   unflushed_rows_ = false;  // append() flushed the rows written before it too
   const uint64_t n = ++frames_written_;
-  logger("io")->debug("recorded frame {} (t = {:.6g} tau, step {}), {} in this file, flushed", n, f.time, f.step,
-                      writer_->frames());
+  logger("io")->debug("recorded frame {} (t = {:.6g} tau, step {}), {} in this file, flushed", n, f.frame.time,
+                      f.frame.step, writer_->frames());
 }
 
 void SessionRecorder::write(Item& item) {

@@ -40,6 +40,7 @@
 
 #include "run/run_model.hh"
 #include "granflow.h"
+#include "io/owned_frame.hh"
 #include "io/session_writer.hh"
 #include "model/grid.hh"
 #include "model/discrete/particles.hh"
@@ -105,9 +106,8 @@ class SessionRecorder {
 
  private:
   struct FrameItem {
-    double wall = 0, time = 0;
-    int64_t step = 0, discharged = 0, particles_in = 0;
-    std::vector<double> phi, velocity, stress, surface, solid;
+    double wall = 0;    ///< s since the recording started
+    OwnedFrame frame;
   };
   struct SnapshotItem {
     double time = 0;

@@ -10,6 +10,7 @@ add_library(granflow_io STATIC
   packing_file.cc
   packing_cache.cc
   session_writer.cc
+  session_writer_thread.cc
   session_reader.cc
   xdmf_sidecar.cc
   checkpoint_file.cc
@@ -18,4 +19,4 @@ add_library(granflow_io STATIC
   dem_comparison.cc)
 target_include_directories(granflow_io PUBLIC ${CMAKE_SOURCE_DIR}/service)
 target_link_libraries(granflow_io
-  PUBLIC granflow_model tomlplusplus::tomlplusplus HDF5::HDF5 fmt::fmt)
+  PUBLIC granflow_model tomlplusplus::tomlplusplus HDF5::HDF5 fmt::fmt Threads::Threads)

@@ -1,7 +1,8 @@
 // SessionWriter: the HDF5 layout of docs/session.md, read back with the plain
 // HDF5 API; values land where [T][nz][ny][nx][c] says; a killed writer leaves a
 // readable file; HDF5 failures are quiet OutputErrors naming the file; coupled
-// sessions add the particle counts per frame and H5MD particle snapshots.
+// sessions add the particle counts per frame and H5MD particle snapshots;
+// SessionWriterThread writes the same file from its own thread.
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -11,6 +12,7 @@
 #include <vector>
 
 #include "io/session_writer.hh"
+#include "io/session_writer_thread.hh"
 #include "model/errors.hh"
 #include "support/h5_read.hh"
 #include "support/temp_dir.hh"
@@ -47,7 +49,8 @@ Fields make_fields(const Grid& g, int f) {
   return x;
 }
 
-void append(SessionWriter& w, const Grid& g, int f) {
+template <class Writer>
+void append(Writer& w, const Grid& g, int f) {
   const Fields x = make_fields(g, f);
   w.append({.time = 0.25 * f, .step = 1000L * f + 7, .phi = x.phi, .velocity = x.velocity, .stress = x.stress,
             .surface = x.surface, .solid = x.solid});
@@ -431,6 +434,96 @@ TEST(SessionWriterRecording, PlainSessionsCannotTakeRecordingRows) {
   const Fields x = make_fields(g, 0);
   EXPECT_THROW(w.append({.phi = x.phi, .velocity = x.velocity, .stress = x.stress, .surface = x.surface, .solid = {}}, 1.0),
                std::logic_error);
+}
+
+
+// SessionWriterThread: the same file as the synchronous writer, a failed write
+// rethrown in the caller's thread, the queue written at destruction.
+
+/// Frames 0 .. frames-1 (the coupled counts too) and snapshots after every 10th.
+template <class Writer>
+void write_coupled_session(Writer& w, const Grid& g, int frames) {
+  for (int f = 0; f < frames; ++f) {
+    const Fields x = make_fields(g, f);
+    w.append({.time = 0.25 * f, .step = 1000L * f + 7, .phi = x.phi, .velocity = x.velocity, .stress = x.stress,
+              .surface = x.surface, .solid = x.solid, .discharged = f, .particles_in = 50 - f});
+    if (f % 10 == 9) w.append_particles(0.25 * f, 1000L * f + 7, make_particles(f, 5 - f / 10));
+  }
+}
+
+TEST(SessionWriterThread, WritesTheFileTheSynchronousWriterWrites) {
+  test::TempDir tmp;
+  const Grid g = small_grid();
+  const ParticleRecording r = recording(5);
+  const std::string direct = tmp.file("direct.h5"), threaded = tmp.file("threaded.h5");
+  constexpr int kFrames = 35;  // many more than the queue holds: append() waits for the writer
+  {
+    SessionWriter w(direct, g, "scene", &r);
+    write_coupled_session(w, g, kFrames);
+  }
+  SessionWriterThread w(std::make_unique<SessionWriter>(threaded, g, "scene", &r));
+  write_coupled_session(w, g, kFrames);
+  EXPECT_EQ(w.frames_queued(), kFrames);
+  EXPECT_EQ(w.snapshots_queued(), 3);
+  w.close();
+  w.close();  // idempotent
+  EXPECT_EQ(w.frames(), kFrames);
+  EXPECT_EQ(w.snapshots(), 3);
+  EXPECT_THROW(append(w, g, 0), std::logic_error);  // after close
+
+  H5::H5File a(direct, H5F_ACC_RDONLY), b(threaded, H5F_ACC_RDONLY);
+  for (const char* name : {"/frames/time", "/frames/step", "/frames/phi", "/frames/velocity", "/frames/stress",
+                           "/frames/surface", "/frames/solid", "/frames/discharged", "/frames/particles_in",
+                           "/particles/all/position/value", "/particles/all/id/value",
+                           "/particles/all/diameter/value", "/particles/all/position/time"}) {
+    SCOPED_TRACE(name);
+    const std::vector<double> x = test::read_all(a.openDataSet(name)), y = test::read_all(b.openDataSet(name));
+    ASSERT_EQ(x.size(), y.size());
+    ASSERT_GT(x.size(), 0u);
+    for (size_t i = 0; i < x.size(); ++i) {
+      if (std::isnan(x[i]) && std::isnan(y[i])) continue;
+      ASSERT_EQ(x[i], y[i]) << "at " << i;
+    }
+  }
+}
+
+TEST(SessionWriterThread, AFailedWriteIsRethrownByTheNextAppendAndByClose) {
+  test::TempDir tmp;
+  const Grid g = small_grid();
+  const std::string path = tmp.file("failed.h5");
+  SessionWriterThread w(std::make_unique<SessionWriter>(path, g, ""));
+  append(w, g, 0);
+  append(w, g, 1);
+  const std::vector<double> short_field(3);
+  w.append({.phi = short_field, .velocity = {}, .stress = {}, .surface = {}, .solid = {}});  // fails in the writer thread
+  // The failure reaches this thread at a later append (once the writer met it) and at close.
+  bool thrown = false;
+  for (int f = 2; f < 2 + 100 && !thrown; ++f) {
+    try {
+      append(w, g, f);
+    } catch (const std::logic_error&) {
+      thrown = true;
+    }
+  }
+  EXPECT_TRUE(thrown) << "no append rethrew the failed write";
+  EXPECT_THROW(w.close(), std::logic_error);
+  EXPECT_EQ(w.frames(), 2);  // the frames before the failure, and nothing after it
+  H5::H5File file(path, H5F_ACC_RDONLY);
+  EXPECT_EQ(test::read_all(file.openDataSet("/frames/time")), (std::vector<double>{0, 0.25}));
+}
+
+TEST(SessionWriterThread, TheDestructorWritesWhatIsQueued) {
+  test::TempDir tmp;
+  const Grid g = small_grid();
+  const std::string path = tmp.file("queued.h5");
+  {
+    SessionWriterThread w(std::make_unique<SessionWriter>(path, g, ""));
+    for (int f = 0; f < 12; ++f) append(w, g, f);
+  }  // no close()
+  H5::H5File file(path, H5F_ACC_RDONLY);
+  const std::vector<double> time = test::read_all(file.openDataSet("/frames/time"));
+  ASSERT_EQ(time.size(), 12u);
+  EXPECT_EQ(time.back(), 0.25 * 11);
 }
 
 }  // namespace

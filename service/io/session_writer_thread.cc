@@ -1,0 +1,113 @@
+#include "io/session_writer_thread.hh"
+
+#include <stdexcept>
+#include <utility>
+
+namespace granflow {
+
+SessionWriterThread::SessionWriterThread(std::unique_ptr<SessionWriter> writer)
+    : writer_(std::move(writer)), thread_([this] { loop(); }) {}
+
+SessionWriterThread::~SessionWriterThread() {
+  stop_and_join();
+  try {
+    writer_->close();
+  } catch (...) {  // the destructor's close is best effort; close() reports
+  }
+}
+
+void SessionWriterThread::append(const FrameView& frame) {
+  push(OwnedFrame::copy_of(frame));
+  ++frames_queued_;
+}
+
+void SessionWriterThread::append_particles(double time, int64_t step, const Particles& particles) {
+  push(Snapshot{time, step, particles});
+  ++snapshots_queued_;
+}
+
+void SessionWriterThread::push(Item item) {
+  if (closed_) throw std::logic_error("SessionWriterThread: append after close");
+  std::unique_lock lock(mutex_);
+  changed_.wait(lock, [&] { return failure_ || queue_.size() < kMaxPending; });
+  if (failure_) {
+    lock.unlock();
+    rethrow_failure();
+  }
+  queue_.push_back(std::move(item));
+  changed_.notify_all();
+}
+
+void SessionWriterThread::loop() {
+  std::unique_lock lock(mutex_);
+  for (;;) {
+    changed_.wait(lock, [&] { return stopping_ || !queue_.empty(); });
+    if (queue_.empty()) return;  // stopping, all written
+    Item& item = queue_.front();
+    lock.unlock();
+    std::exception_ptr failed;
+    try {
+      if (const auto* f = std::get_if<OwnedFrame>(&item)) writer_->append(f->view());
+      else {
+        const Snapshot& s = std::get<Snapshot>(item);
+        writer_->append_particles(s.time, s.step, s.particles);
+      }
+    } catch (...) {
+      failed = std::current_exception();
+    }
+    lock.lock();
+    if (failed) {
+      failure_ = failed;
+      queue_.clear();
+      changed_.notify_all();
+      return;  // nothing more is written after a failure
+    }
+    (std::holds_alternative<OwnedFrame>(queue_.front()) ? frames_written_ : snapshots_written_)++;
+    queue_.pop_front();
+    changed_.notify_all();
+  }
+}
+
+void SessionWriterThread::stop_and_join() {
+  if (!thread_.joinable()) return;
+  {
+    std::lock_guard lock(mutex_);
+    stopping_ = true;
+  }
+  changed_.notify_all();
+  thread_.join();
+}
+
+void SessionWriterThread::rethrow_failure() {
+  std::exception_ptr failed;
+  {
+    std::lock_guard lock(mutex_);
+    failed = failure_;
+  }
+  if (failed) std::rethrow_exception(failed);
+}
+
+void SessionWriterThread::wait_written() {
+  std::unique_lock lock(mutex_);
+  changed_.wait(lock, [&] { return failure_ || queue_.empty() || !thread_.joinable(); });
+}
+
+void SessionWriterThread::close() {
+  if (closed_) return;
+  closed_ = true;
+  stop_and_join();
+  rethrow_failure();
+  writer_->close();
+}
+
+long SessionWriterThread::frames() const {
+  std::lock_guard lock(mutex_);
+  return frames_written_;
+}
+
+long SessionWriterThread::snapshots() const {
+  std::lock_guard lock(mutex_);
+  return snapshots_written_;
+}
+
+}  // namespace granflow
