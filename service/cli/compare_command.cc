@@ -99,7 +99,7 @@ CLI::App* add_compare_command(CLI::App& app, CompareOptions& o) {
       "      --discharge config/reference/dem/discharge_W40_D6.txt --until 20 --json w40_compare.json\n"
       "Where the velocity error comes from (cells sorted by their share of it):\n"
       "  granflow compare w40.h5 --dem config/reference/dem/fields_W40_D6.txt --until 20 --cells w40_cells.txt\n"
-      "  grep -v '^#' w40_cells.txt | sort -g -r -k19 | head\n"
+      "  grep -v '^#' w40_cells.txt | sort -g -r -k20 | head\n"
       "The same run at h = 1.25 against the one at 0.833 (grid convergence), on the DEM's cells:\n"
       "  granflow compare w40_h125.h5 --against w40_h083.h5 --dem config/reference/dem/fields_W40_D6.txt --until 20");
   return cmd;

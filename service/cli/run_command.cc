@@ -283,10 +283,16 @@ int run_command(const RunOptions& o) {
 
   summary.wall_seconds = wall.seconds();
   if (writer) {
-    writer->wait_written();  // the frames queued when the run stopped are on disk too
+    // The frames queued when the run stopped go to disk too; closed here (the
+    // frames written so far stay), a failure among them is logged.
+    try {
+      writer->close();
+    } catch (const std::exception& e) {  // only after a failed run: a finished one closed it above
+      if (summary.status != e.what()) logger("io")->error("{}: the last frames were not written: {}", o.out, e.what());
+    }
     summary.frames = writer->frames(), summary.snapshots = writer->snapshots();
   }
-  writer.reset();  // close the session (the frames written so far stay) before reporting
+  writer.reset();
   if (summary.frames > 0) {
     // The ParaView sidecar of what was recorded, also after a failure or an interrupt.
     try {

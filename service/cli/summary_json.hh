@@ -6,7 +6,7 @@
 //   session path or null), snapshots (particle snapshots written),
 //   discharged_mass (m), phi_mean (mean phi of the cells full of material);
 //   coupled runs: particles_initial, particles_final, discharged (counts),
-//   discrete_steps, max_overlap (d; after the last relaxation);
+//   discrete_steps, max_overlap (d; the particles after the last discrete step);
 //   clamps {phi_capped, phi_feedback_capped, phi_feedback_capped_largest,
 //   phi_floored, phi_stranded (solid volume, d^3),
 //   phi_capped_cells, particles_pushed_inside, particle_push_largest (d)}:
@@ -45,7 +45,7 @@ struct RunSummary {
   std::optional<long> particles_final;    ///< coupled: particles in the container at the end
   std::optional<long> discharged;         ///< coupled: particles out through the orifice
   std::optional<long> discrete_steps;     ///< coupled: discrete steps since t = 0
-  std::optional<double> max_overlap;      ///< coupled: largest overlap after the last relaxation, d
+  std::optional<double> max_overlap;      ///< coupled: largest overlap of the particles after the last discrete step, d
   std::optional<ClampTally> clamps;       ///< what the bounds changed since t = 0
   std::vector<std::pair<std::string, double>> phases;  ///< wall seconds per step phase
 };

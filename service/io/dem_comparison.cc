@@ -207,12 +207,13 @@ std::string cell_table(const std::vector<DemCell>& model, const std::vector<DemC
   std::string out =
       "# granflow compare --cells: the time-averaged fields per reference cell, model (_m) beside the reference "
       "(_r)\n"
-      "# units: phi; v sqrt(g d); stress m g / d^2, compressive positive. flowing / interior: the cell counts in "
-      "the\n"
-      "# velocity_flowing / phi and stress metrics; v_share: its part of the flowing velocity error's sum of "
-      "squares\n"
-      "# (the shares add up to 1; nan outside the flowing cells)\n"
-      "# ix iz x z phi_m phi_r vx_m vx_r vz_m vz_r sxx_m sxx_r szz_m szz_r sxz_m sxz_r flowing interior v_share\n";
+      "# units: phi; v sqrt(g d); stress m g / d^2, compressive positive. in_flowing / in_phi / in_stress: the "
+      "cell\n"
+      "# counts in the velocity_flowing / phi / stress metric; v_share: its part of the flowing velocity error's "
+      "sum\n"
+      "# of squares (the shares add up to 1; nan outside the flowing cells, and everywhere if that sum is 0)\n"
+      "# ix iz x z phi_m phi_r vx_m vx_r vz_m vz_r sxx_m sxx_r szz_m szz_r sxz_m sxz_r in_flowing in_phi in_stress "
+      "v_share\n";
   for (int iz = 0; iz < nz; ++iz)
     for (int ix = 0; ix < nx; ++ix) {
       const size_t q = static_cast<size_t>(iz) * nx + ix;
@@ -221,9 +222,9 @@ std::string cell_table(const std::vector<DemCell>& model, const std::vector<DemC
       const CellClass c = classify_cell(m, r, ix, iz, nx);
       const double share = c.velocity_flowing && flowing_sum > 0 ? squared_error(m, r) / flowing_sum : kNaN;
       out += fmt::format("{} {} {:g} {:g} {:.6g} {:.6g} {:.6g} {:.6g} {:.6g} {:.6g} {:.6g} {:.6g} {:.6g} {:.6g} "
-                         "{:.6g} {:.6g} {} {} {:.6g}\n",
+                         "{:.6g} {:.6g} {} {} {} {:.6g}\n",
                          ix, iz, (ix + 0.5) * cell, (iz + 0.5) * cell, m.phi, r.phi, m.vx, r.vx, m.vz, r.vz, m.sxx,
-                         r.sxx, m.szz, r.szz, m.sxz, r.sxz, int(c.velocity_flowing), int(c.phi), share);
+                         r.sxx, m.szz, r.szz, m.sxz, r.sxz, int(c.velocity_flowing), int(c.phi), int(c.stress), share);
     }
   return out;
 }

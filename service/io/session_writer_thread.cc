@@ -1,7 +1,12 @@
 #include "io/session_writer_thread.hh"
 
+#include <pthread.h>
+
+#include <csignal>
 #include <stdexcept>
 #include <utility>
+
+#include "io/hdf5_errors.hh"
 
 namespace granflow {
 
@@ -39,6 +44,15 @@ void SessionWriterThread::push(Item item) {
 }
 
 void SessionWriterThread::loop() {
+  // HDF5's error handler is per thread: without it a failed write would print
+  // HDF5's own stack to stderr and name no cause (hdf5_errors.hh).
+  install_hdf5_error_handler();
+  // SIGINT and SIGTERM go to the threads that handle them (the run's loop).
+  sigset_t signals;
+  sigemptyset(&signals);
+  sigaddset(&signals, SIGINT);
+  sigaddset(&signals, SIGTERM);
+  pthread_sigmask(SIG_BLOCK, &signals, nullptr);
   std::unique_lock lock(mutex_);
   for (;;) {
     changed_.wait(lock, [&] { return stopping_ || !queue_.empty(); });
@@ -85,11 +99,6 @@ void SessionWriterThread::rethrow_failure() {
     failed = failure_;
   }
   if (failed) std::rethrow_exception(failed);
-}
-
-void SessionWriterThread::wait_written() {
-  std::unique_lock lock(mutex_);
-  changed_.wait(lock, [&] { return failure_ || queue_.empty() || !thread_.joinable(); });
 }
 
 void SessionWriterThread::close() {

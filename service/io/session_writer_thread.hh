@@ -45,11 +45,8 @@ class SessionWriterThread {
   void append(const FrameView& frame);
   /// Queues a copy of `particles` at `time` (tau), continuum `step`; as append().
   void append_particles(double time, int64_t step, const Particles& particles);
-  /// Waits until every queued item is written or a write has failed (which
-  /// it does not throw: close() does).
-  void wait_written();
   /// Writes what is queued, closes the file, joins; rethrows a write's
-  /// failure. Further appends are errors. Idempotent.
+  /// failure (once: a second call returns). Further appends are errors.
   void close();
 
   long frames_queued() const { return frames_queued_; }        ///< frames handed to append()

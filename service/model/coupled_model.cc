@@ -1,6 +1,7 @@
 #include "model/coupled_model.hh"
 
 #include <algorithm>
+#include <limits>
 #include <cmath>
 
 #include "model/discrete/cell_strain.hh"
@@ -266,17 +267,18 @@ void CoupledModel::recycle(size_t n) {
   const WallGeometry w = walls();
   const double d = particles_.diameter[n], r = 0.5 * d;
   // Random spots on the pile: the first where the particle touches no other
-  // (not even one left above the material), else the last one drawn; the
-  // relaxation separates what is left.
+  // (not even one left above the material), else the one of the least
+  // overlap; the relaxation separates what is left.
   constexpr int kTries = 8;
-  double x = 0, y = 0, z = 0;
-  for (int attempt = 0; attempt < kTries; ++attempt) {
-    x = r + next_uniform(recycle_state_) * (w.width - d);
-    y = next_uniform(recycle_state_) * w.depth;
-    z = std::min(landing_height(n, x, y) + 1e-3, scene_.container.height - r);
-    if (!touches_another(n, x, y, z)) break;
+  double best[3] = {0, 0, 0}, best_overlap = std::numeric_limits<double>::infinity();
+  for (int attempt = 0; attempt < kTries && best_overlap > 0; ++attempt) {
+    const double x = r + next_uniform(recycle_state_) * (w.width - d);
+    const double y = next_uniform(recycle_state_) * w.depth;
+    const double z = std::min(landing_height(n, x, y) + 1e-3, scene_.container.height - r);
+    const double overlap = largest_overlap(n, x, y, z);
+    if (overlap < best_overlap) best[0] = x, best[1] = y, best[2] = z, best_overlap = overlap;
   }
-  particles_.x[n] = x, particles_.y[n] = y, particles_.z[n] = z;
+  particles_.x[n] = best[0], particles_.y[n] = best[1], particles_.z[n] = best[2];
   particles_.id[n] = next_id_++;
 }
 
@@ -311,16 +313,18 @@ double CoupledModel::landing_height(size_t n, double x, double y) const {
   return z;
 }
 
-bool CoupledModel::touches_another(size_t n, double x, double y, double z) const {
+double CoupledModel::largest_overlap(size_t n, double x, double y, double z) const {
   const double d = particles_.diameter[n], depth = walls().depth;
+  double largest = 0;
   for (size_t p = 0; p < particles_.size(); ++p) {
     if (p == n) continue;
     double ry = std::abs(particles_.y[p] - y);
     ry = std::min(ry, depth - ry);
     const double rx = particles_.x[p] - x, rz = particles_.z[p] - z, contact = 0.5 * (particles_.diameter[p] + d);
-    if (rx * rx + ry * ry + rz * rz < contact * contact) return true;
+    const double dist2 = rx * rx + ry * ry + rz * rz;
+    if (dist2 < contact * contact) largest = std::max(largest, contact - std::sqrt(dist2));
   }
-  return false;
+  return largest;
 }
 
 double CoupledModel::max_overlap() const {

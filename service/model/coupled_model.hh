@@ -68,8 +68,10 @@ class CoupledModel {
   /// (time, cumulative discharged count) at each discrete step that removed any.
   const std::vector<std::pair<double, long>>& discharge_record() const { return discharge_record_; }
   /// Largest overlap of the particles after the last discrete step, d (its
-  /// relaxation, the discharge). Measured when first asked after that step: the
-  /// relaxation leaves out its measuring pass, which most runs never read.
+  /// relaxation, the discharge, the recycling). Measured when first asked after
+  /// that step: the relaxation leaves out its measuring pass, which most runs
+  /// never read. Not thread-safe despite const (it measures with relaxation_),
+  /// nor is capture(), which calls it: call them from the stepping thread.
   double max_overlap() const;
   /// Particles relaxed at the last discrete step (the rest only advected or left alone).
   size_t last_active() const { return last_active_; }
@@ -116,8 +118,9 @@ class CoupledModel {
   /// Lowest height, d, at which particle n at (x, y) rests on the pile (the
   /// particles below the continuum's surface there) without touching it.
   double landing_height(size_t n, double x, double y) const;
-  /// Particle n centred at (x, y, z), d, would touch another particle.
-  bool touches_another(size_t n, double x, double y, double z) const;
+  /// Largest overlap, d, particle n centred at (x, y, z) would have with
+  /// another particle (0: it touches none).
+  double largest_overlap(size_t n, double x, double y, double z) const;
   /// Deposits phi and feeds it to the continuum (and the surface nudge).
   void deposit(double nudge);
 

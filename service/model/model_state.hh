@@ -47,7 +47,7 @@ struct DiscreteState {
   std::int64_t initial_count = 0;      ///< particles at t = 0
   long discharged = 0;                 ///< particles out through the orifice since t = 0
   std::vector<std::pair<double, long>> discharge_record;  ///< (time tau, cumulative discharged) per removing step
-  double max_overlap = 0;              ///< after the last relaxation, d
+  double max_overlap = 0;              ///< of the particles after the last discrete step, d
   std::int64_t last_active = 0;        ///< particles moved at the last discrete step
   std::uint64_t recycle_state = 0;     ///< splitmix64 state of the recycling positions
   std::int64_t next_id = 0;            ///< id the next recycled particle gets

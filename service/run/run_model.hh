@@ -65,7 +65,7 @@ class RunModel {
   long particles_in() const;       ///< count in the container now
   long discharged() const;         ///< cumulative count out through the orifice
   long discrete_steps() const;     ///< discrete steps since t = 0
-  double max_overlap() const;      ///< largest overlap after the last relaxation, d
+  double max_overlap() const;      ///< largest overlap of the particles after the last discrete step, d
   /// What the model's bounds changed since t = 0 (model/clamp_tally.hh; the
   /// particles' part is zero for the continuum alone).
   ClampTally clamps() const;

@@ -58,13 +58,14 @@ assert len(rows) == 16 * 20, len(rows)
 num = den = shares = 0.0
 flowing = 0
 for r in rows:
+    assert len(r) == 20, r
     if r[16] != "1":
-        assert r[18] == "nan", r
+        assert r[19] == "nan", r
         continue
     vx_m, vx_r, vz_m, vz_r = map(float, r[6:10])
     num += (vx_m - vx_r) ** 2 + (vz_m - vz_r) ** 2
     den += vx_r ** 2 + vz_r ** 2
-    shares += float(r[18])
+    shares += float(r[19])
     flowing += 1
 v = j["overall"]["metrics"]["velocity_flowing"]
 assert flowing == v["cells"], (flowing, v)

@@ -52,7 +52,7 @@ TEST(Coupled, RecyclingKeepsTheCountAndLandsWithoutOverlap) {
   const size_t initial = model.particles().size();
   model.relax_to_equilibrium();
   model.advance_to(4.0);
-  std::printf("recycled %ld, max overlap after relaxation %.4f d\n", model.discharged(), model.max_overlap());
+  std::printf("recycled %ld, max overlap after the last discrete step %.4f d\n", model.discharged(), model.max_overlap());
   EXPECT_EQ(model.particles().size(), initial);
   EXPECT_GT(model.discharged(), 20);
   EXPECT_LT(model.max_overlap(), 0.2);

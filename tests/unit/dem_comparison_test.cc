@@ -129,19 +129,21 @@ TEST(DemComparison, TheCellTableGivesEachFlowingCellItsShareOfTheVelocityError) 
   m[2 * kNx + 8].vz += 0.3;  // a flowing cell: 0.09 of the 0.10 sum of squares
   m[6 * kNx + 3].vx += 0.1;  // another: 0.01
   m[17 * kNx + 5].phi = 0.4; // above the material: in no metric
+  m[4 * kNx + 4].sxx = NAN;  // an interior cell without model stress: in phi, not in stress
   std::istringstream table(cell_table(m, d, kNx, kNz, 2.5));
   std::string line;
   int rows = 0;
   double share_sum = 0;
   while (std::getline(table, line)) {
     if (line.empty() || line[0] == '#') continue;
-    // ix iz x z, 12 field values, flowing interior share (std::stod reads "nan").
+    // ix iz x z, 12 field values, in_flowing in_phi in_stress, share (std::stod reads "nan").
     std::istringstream row(line);
     std::vector<double> col;
     for (std::string token; row >> token;) col.push_back(std::stod(token));
-    ASSERT_EQ(col.size(), 19u) << line;
-    const int ix = int(col[0]), iz = int(col[1]), flowing = int(col[16]), interior = int(col[17]);
-    const double x = col[2], z = col[3], share = col[18];
+    ASSERT_EQ(col.size(), 20u) << line;
+    const int ix = int(col[0]), iz = int(col[1]), flowing = int(col[16]), in_phi = int(col[17]),
+              in_stress = int(col[18]);
+    const double x = col[2], z = col[3], share = col[19];
     const double* v = &col[4];
     EXPECT_EQ(ix, rows % kNx) << line;
     EXPECT_EQ(iz, rows / kNx) << line;
@@ -155,9 +157,11 @@ TEST(DemComparison, TheCellTableGivesEachFlowingCellItsShareOfTheVelocityError) 
       EXPECT_NEAR(v[4], mc.vz, 1e-5) << line;
     }
     EXPECT_NEAR(v[7], dc.sxx, 1e-4) << line;
-    const CellClass c = classify_cell(mc, dc, ix, iz, kNx);
-    EXPECT_EQ(flowing, int(c.velocity_flowing)) << line;
-    EXPECT_EQ(interior, int(c.phi)) << line;
+    // dem_fields(): material (and flowing) below iz 15; interior: off the walls and the base.
+    const bool material = iz < 15, interior = material && ix >= 1 && ix <= kNx - 2 && iz >= 1;
+    EXPECT_EQ(flowing, int(material)) << line;
+    EXPECT_EQ(in_phi, int(interior)) << line;
+    EXPECT_EQ(in_stress, int(interior && !(ix == 4 && iz == 4))) << line;  // that cell's model stress is NaN
     if (!flowing) {
       EXPECT_TRUE(std::isnan(share)) << line;
     } else {

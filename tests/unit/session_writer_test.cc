@@ -3,12 +3,15 @@
 // readable file; HDF5 failures are quiet OutputErrors naming the file; coupled
 // sessions add the particle counts per frame and H5MD particle snapshots;
 // SessionWriterThread writes the same file from its own thread.
+#include <fcntl.h>
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <cmath>
+#include <filesystem>
+#include <string>
 #include <vector>
 
 #include "io/session_writer.hh"
@@ -460,15 +463,23 @@ TEST(SessionWriterThread, WritesTheFileTheSynchronousWriterWrites) {
   {
     SessionWriter w(direct, g, "scene", &r);
     write_coupled_session(w, g, kFrames);
+    for (size_t k = 0; k < 3 * SessionWriterThread::kMaxPending; ++k)
+      w.append_particles(0.25 * kFrames, 1000L * kFrames + 7, make_particles(0, 5));
   }
   SessionWriterThread w(std::make_unique<SessionWriter>(threaded, g, "scene", &r));
   write_coupled_session(w, g, kFrames);
+  // The queue stays bounded while append() runs ahead of the writer.
+  for (int f = 0; f < 3 * int(SessionWriterThread::kMaxPending); ++f) {
+    ASSERT_LE(w.frames_queued() + w.snapshots_queued() - w.frames() - w.snapshots(),
+              long(SessionWriterThread::kMaxPending));
+    w.append_particles(0.25 * kFrames, 1000L * kFrames + 7, make_particles(0, 5));  // the largest item
+  }
   EXPECT_EQ(w.frames_queued(), kFrames);
-  EXPECT_EQ(w.snapshots_queued(), 3);
+  EXPECT_EQ(w.snapshots_queued(), 3 + 3 * int(SessionWriterThread::kMaxPending));
   w.close();
   w.close();  // idempotent
   EXPECT_EQ(w.frames(), kFrames);
-  EXPECT_EQ(w.snapshots(), 3);
+  EXPECT_EQ(w.snapshots(), 3 + 3 * int(SessionWriterThread::kMaxPending));
   EXPECT_THROW(append(w, g, 0), std::logic_error);  // after close
 
   H5::H5File a(direct, H5F_ACC_RDONLY), b(threaded, H5F_ACC_RDONLY);
@@ -524,6 +535,52 @@ TEST(SessionWriterThread, TheDestructorWritesWhatIsQueued) {
   const std::vector<double> time = test::read_all(file.openDataSet("/frames/time"));
   ASSERT_EQ(time.size(), 12u);
   EXPECT_EQ(time.back(), 0.25 * 11);
+}
+
+
+TEST(SessionWriterThread, AnHdf5FailureIsAQuietOutputErrorNamingTheCause) {
+  // The file's descriptor swapped for a read-only one mid-session: the next
+  // flush fails in the writer thread, and the error says why, as the
+  // synchronous writer's does, with nothing printed by HDF5 itself.
+  test::TempDir tmp;
+  const Grid g = small_grid();
+  const std::string path = tmp.file("cut.h5");
+  SessionWriterThread w(std::make_unique<SessionWriter>(path, g, ""));
+  append(w, g, 0);
+  int fd = -1;
+  for (const auto& entry : std::filesystem::directory_iterator("/proc/self/fd")) {
+    std::error_code ec;
+    if (std::filesystem::read_symlink(entry.path(), ec) == std::filesystem::path(path))
+      fd = std::stoi(entry.path().filename().string());
+  }
+  ASSERT_GE(fd, 0) << "the session's descriptor not found";
+  testing::internal::CaptureStderr();
+  const int read_only = ::open("/dev/null", O_RDONLY);
+  ASSERT_GE(::dup2(read_only, fd), 0);
+  ::close(read_only);
+  bool thrown = false;
+  std::string message;
+  for (int f = 1; f < 100 && !thrown; ++f) {
+    try {
+      append(w, g, f);
+    } catch (const OutputError& e) {
+      thrown = true;
+      message = e.what();
+    }
+  }
+  if (!thrown) {
+    try {
+      w.close();
+    } catch (const OutputError& e) {
+      thrown = true;
+      message = e.what();
+    }
+  }
+  const std::string printed = testing::internal::GetCapturedStderr();
+  ASSERT_TRUE(thrown) << "no OutputError";
+  EXPECT_EQ(message.rfind(path + ": ", 0), 0u) << message;
+  EXPECT_NE(message.find("Bad file descriptor"), std::string::npos) << message;
+  EXPECT_EQ(printed, "");  // HDF5 printed nothing itself
 }
 
 }  // namespace
