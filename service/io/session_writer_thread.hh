@@ -7,7 +7,10 @@
 // kMaxPending are queued. The file is the one SessionWriter writes
 // synchronously, byte for byte in content. A failed write stops the thread;
 // the next append() or close() rethrows its exception (OutputError), so a run
-// learns of it one frame later than a synchronous writer would tell it.
+// learns of it one frame later than a synchronous writer would tell it. The
+// file is then left as a failed synchronous write leaves it (closed at
+// destruction, errors swallowed; SessionWriter::abandon is not used: on a plain
+// session HDF5 1.10 crashes destroying a file whose close failed).
 #pragma once
 
 #include <condition_variable>

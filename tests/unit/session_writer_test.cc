@@ -3,13 +3,15 @@
 // readable file; HDF5 failures are quiet OutputErrors naming the file; coupled
 // sessions add the particle counts per frame and H5MD particle snapshots;
 // SessionWriterThread writes the same file from its own thread.
-#include <fcntl.h>
 #include <gtest/gtest.h>
 #include <signal.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <cmath>
+#include <csignal>
+#include <cstdio>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -539,48 +541,45 @@ TEST(SessionWriterThread, TheDestructorWritesWhatIsQueued) {
 
 
 TEST(SessionWriterThread, AnHdf5FailureIsAQuietOutputErrorNamingTheCause) {
-  // The file's descriptor swapped for a read-only one mid-session: the next
-  // flush fails in the writer thread, and the error says why, as the
-  // synchronous writer's does, with nothing printed by HDF5 itself.
+  // A file-size limit (RLIMIT_FSIZE, in a child process) makes a flush fail in
+  // the writer thread: the error reaches the caller naming the file and the
+  // cause, as the synchronous writer's does, with nothing printed by HDF5.
   test::TempDir tmp;
   const Grid g = small_grid();
-  const std::string path = tmp.file("cut.h5");
-  SessionWriterThread w(std::make_unique<SessionWriter>(path, g, ""));
-  append(w, g, 0);
-  int fd = -1;
-  for (const auto& entry : std::filesystem::directory_iterator("/proc/self/fd")) {
-    std::error_code ec;
-    if (std::filesystem::read_symlink(entry.path(), ec) == std::filesystem::path(path))
-      fd = std::stoi(entry.path().filename().string());
-  }
-  ASSERT_GE(fd, 0) << "the session's descriptor not found";
-  testing::internal::CaptureStderr();
-  const int read_only = ::open("/dev/null", O_RDONLY);
-  ASSERT_GE(::dup2(read_only, fd), 0);
-  ::close(read_only);
-  bool thrown = false;
-  std::string message;
-  for (int f = 1; f < 100 && !thrown; ++f) {
+  const std::string path = tmp.file("limited.h5");
+  const pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    std::signal(SIGXFSZ, SIG_IGN);  // the write fails with EFBIG instead
+    int code = 1;                   // 1: no OutputError
     try {
-      append(w, g, f);
-    } catch (const OutputError& e) {
-      thrown = true;
-      message = e.what();
+      SessionWriter probe(path, g, "");  // the size of an empty session
+    } catch (...) {
+      _exit(4);
     }
-  }
-  if (!thrown) {
+    const rlimit limit{rlim_t(std::filesystem::file_size(path) + 8192), RLIM_INFINITY};
+    ::setrlimit(RLIMIT_FSIZE, &limit);
+    auto w = std::make_unique<SessionWriterThread>(std::make_unique<SessionWriter>(path, g, ""));
+    testing::internal::CaptureStderr();
+    std::string printed;
     try {
-      w.close();
+      for (int f = 0; f < 100000; ++f) append(*w, g, f);
+      w->close();
+      printed = testing::internal::GetCapturedStderr();
     } catch (const OutputError& e) {
-      thrown = true;
-      message = e.what();
+      printed = testing::internal::GetCapturedStderr();  // up to the error reaching the caller
+      const std::string message = e.what();
+      code = message.rfind(path + ": ", 0) == 0 && message.find("File too large") != std::string::npos ? 0 : 2;
+      if (code) std::fprintf(stdout, "message: %s\n", message.c_str());
     }
+    if (code == 0 && !printed.empty()) code = 3, std::fprintf(stdout, "printed: %s\n", printed.c_str());
+    std::fflush(stdout);
+    _exit(code);
   }
-  const std::string printed = testing::internal::GetCapturedStderr();
-  ASSERT_TRUE(thrown) << "no OutputError";
-  EXPECT_EQ(message.rfind(path + ": ", 0), 0u) << message;
-  EXPECT_NE(message.find("Bad file descriptor"), std::string::npos) << message;
-  EXPECT_EQ(printed, "");  // HDF5 printed nothing itself
+  int status = 0;
+  ASSERT_EQ(waitpid(pid, &status, 0), pid);
+  ASSERT_TRUE(WIFEXITED(status)) << "the child died of signal " << WTERMSIG(status);
+  EXPECT_EQ(WEXITSTATUS(status), 0) << "1: no OutputError, 2: wrong message, 3: HDF5 printed, 4: setup";
 }
 
 }  // namespace
