@@ -1,8 +1,17 @@
 // Verification 8: plane strain. A quasi-2D scene (nothing depends on y) run on
-// a single y layer and on four layers gives the same fields to 1e-6 relative:
+// a single y layer and on four layers gives the same fields to 1e-5 relative:
 // relaxation to equilibrium, then the orifice opened for 1 tau of drainage.
 // The depth is 4 h so the 4-layer grid's y spacing equals h and both runs take
 // the same automatic steps.
+//
+// The bound is rounding amplified, not discretisation: the single layer takes
+// the plane path (discrete_operators.hh: 4 nodes, y-pairs folded), which sums
+// in another order than the 4-layer grid's 8 corners, and the nonlocal
+// relaxation amplifies rounding: every phi scaled by 1 + 1e-15 r (r random in
+// [-1, 1]) moves the relaxed stress by 3.3e-6 relative, after 1 tau 9e-7 (the
+// local rheology: 1e-15). Measured here: stress 2.6e-6, velocity 4.7e-7, phi
+// 1.1e-7, discharged mass 1.2e-6 (before the plane path the two grids did the
+// same arithmetic and agreed to 2e-11).
 #include <gtest/gtest.h>
 
 #include "scenes.hh"
@@ -55,10 +64,10 @@ TEST(PlaneStrain, OneLayerMatchesFourLayers) {
   std::printf("after 1 tau of drainage: relative differences stress %.2g velocity %.2g phi %.2g discharged %.2g\n",
               d_stress, d_velocity, d_phi, d_mass);
   EXPECT_GT(one.discharged_mass(), 0);
-  EXPECT_LT(d_stress, 1e-6);
-  EXPECT_LT(d_velocity, 1e-6);
-  EXPECT_LT(d_phi, 1e-6);
-  EXPECT_LT(d_mass, 1e-6);
+  EXPECT_LT(d_stress, 1e-5);
+  EXPECT_LT(d_velocity, 1e-5);
+  EXPECT_LT(d_phi, 1e-5);
+  EXPECT_LT(d_mass, 1e-5);
 }
 
 }  // namespace

@@ -52,6 +52,28 @@ std::string cell_name(const Grid& g, size_t c) {
   return s.str();
 }
 
+/// Hourglass defect of plane cell (i, 0, k) (ny = 1) added to `delta`: each
+/// of its 4 nodes (a y-pair of corners, weight `weight` = 2 shares) takes
+/// weight (u - u_linear), u_linear = mean + L (x - x_c) the cell's linear
+/// field from the 4-node mean and the x-z gradient (du/dy = 0). On 4 nodes
+/// that residual is the one hourglass mode: +-H with
+///   H = (u00 - u10 - u01 + u11) / 4,  sign (+, -, -, +) at nodes 00, 10, 01, 11
+/// (e.g. u00 - mean + (h/2) du/dx + (h/2) du/dz = H), damp_hourglass's 8-corner sum folded.
+void plane_hourglass_defect(const Grid& g, const std::vector<double>& velocity, int i, int k, double weight,
+                            std::vector<double>& delta) {
+  const auto n = plane_corners(g, i, k);
+#pragma GCC unroll 3
+  for (int q = 0; q < 3; ++q) {
+    const double u00 = velocity[3 * n[0] + q], u10 = velocity[3 * n[1] + q];
+    const double u01 = velocity[3 * n[2] + q], u11 = velocity[3 * n[3] + q];
+    const double mode = weight * (0.25 * ((u00 - u10) + (u11 - u01)));
+    delta[3 * n[0] + q] += mode;
+    delta[3 * n[1] + q] -= mode;
+    delta[3 * n[2] + q] -= mode;
+    delta[3 * n[3] + q] += mode;
+  }
+}
+
 }  // namespace
 
 ContinuumSolver::ContinuumSolver(const Scene& scene)
@@ -163,6 +185,10 @@ void ContinuumSolver::compute_node_mass() {
         const size_t c = grid_.cell(i, j, k);
         const double share = kSolidDensity * state_.phi[c] * state_.fill[c] * volume / 8.0;
         if (share <= 0) continue;
+        if (grid_.ny == 1) {  // plane: each of the 4 nodes is a y-pair of corners, 2 shares
+          for (size_t n : plane_corners(grid_, i, k)) mass[n] += 2.0 * share;
+          continue;
+        }
         for (size_t n : cell_corners(grid_, i, j, k)) mass[n] += share;
       }
 }
@@ -298,6 +324,10 @@ void ContinuumSolver::damp_hourglass() {
           const size_t c = g.cell(i, j, k);
           const double share = kSolidDensity * state_.phi[c] * state_.fill[c] * volume / 8.0;
           if (share <= 0) continue;
+          if (g.ny == 1) {
+            plane_hourglass_defect(g, state_.velocity, i, k, 2.0 * share, delta);
+            continue;
+          }
           const auto corners = cell_corners(g, i, j, k);
           double u[8][3], mean[3] = {0.0, 0.0, 0.0}, dx[3] = {0.0, 0.0, 0.0}, dy[3] = {0.0, 0.0, 0.0},
                           dz[3] = {0.0, 0.0, 0.0};

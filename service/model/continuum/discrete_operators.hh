@@ -8,6 +8,12 @@
 //   du/dx at the centre = sum over corners of w_x u_corner
 // (the mean of the four x-differences across the cell). With ny = 1 the two
 // y-corners are the same node, their weights cancel and d/dy = 0: plane strain.
+//
+// The plane path (ny = 1, every shipped scene): corner (a, 1, c) is node
+// (a, 0, c), so the kernels visit the 4 distinct nodes (plane_corners) once,
+// each standing for its y-pair of corners: a sum over the pair is twice the
+// node's term (x and z weights +-1/(2h)) and the y-weights cancel exactly
+// (du/dy = 0, no y-force from sigma_ay). The general path (ny > 1) visits all 8.
 #pragma once
 
 #include <Eigen/Core>
@@ -20,6 +26,10 @@ namespace granflow {
 
 /// The 8 corner node indices of cell (i, j, k), in the order a + 2b + 4c.
 std::array<size_t, 8> cell_corners(const Grid& g, int i, int j, int k);
+
+/// The 4 distinct corner nodes of cell (i, 0, k) of a one-layer grid (ny = 1),
+/// in the order a + 2c (corner (a, b, c) of cell_corners is plane corner a + 2c).
+std::array<size_t, 4> plane_corners(const Grid& g, int i, int k);
 
 /// The velocities of the 8 corners of one cell, in corner order (a + 2b + 4c).
 using CornerVelocities = std::array<Eigen::Vector3d, 8>;
@@ -64,6 +74,11 @@ inline std::array<size_t, 8> cell_corners(const Grid& g, int i, int j, int k) {
           k1 + j0 + i0, k1 + j0 + i1, k1 + j1 + i0, k1 + j1 + i1};
 }
 
+inline std::array<size_t, 4> plane_corners(const Grid& g, int i, int k) {
+  const size_t row = size_t(g.nx + 1), n0 = size_t(k) * row + size_t(i);
+  return {n0, n0 + 1, n0 + row, n0 + row + 1};
+}
+
 inline CornerVelocities gather_corners(const Grid& g, const std::vector<double>& velocity, int i, int j, int k) {
   const auto n = cell_corners(g, i, j, k);
   CornerVelocities u;
@@ -91,6 +106,21 @@ inline Eigen::Matrix3d velocity_gradient(const Grid& g, const std::vector<double
 }
 
 inline void velocity_gradient(const Grid& g, const std::vector<double>& velocity, int i, int j, int k, double L[9]) {
+  if (g.ny == 1) {
+    // Plane: du/dx = sum over the 4 nodes of (2a-1) u / (2h) (each node is a
+    // y-pair of corners of weight 1/(4h)), du/dz likewise, du/dy = 0 exactly.
+    const auto n = plane_corners(g, i, k);
+    const double w = 2.0 * g.h;
+#pragma GCC unroll 3
+    for (int a = 0; a < 3; ++a) {
+      const double u00 = velocity[3 * n[0] + a], u10 = velocity[3 * n[1] + a];
+      const double u01 = velocity[3 * n[2] + a], u11 = velocity[3 * n[3] + a];
+      L[3 * a] = ((u10 - u00) + (u11 - u01)) / w;
+      L[3 * a + 1] = 0.0;
+      L[3 * a + 2] = ((u01 - u00) + (u11 - u10)) / w;
+    }
+    return;
+  }
   const auto n = cell_corners(g, i, j, k);
   double dx[3] = {0.0, 0.0, 0.0}, dy[3] = {0.0, 0.0, 0.0}, dz[3] = {0.0, 0.0, 0.0};
 #pragma GCC unroll 8
@@ -141,6 +171,28 @@ inline void add_internal_force(const Grid& g, const Eigen::Matrix3d& sigma, doub
                                std::vector<double>& force) {
   // f_corner = -V sigma w_corner, w = (+-1/(4h), +-1/(4hy), +-1/(4h)): the three
   // signed columns of sigma scaled once, then added with each corner's signs.
+  const bool ghost = k < 0;  // the ghost cell below the base: only its top corners (k = 0) exist
+  if (g.ny == 1) {
+    // Plane: each node takes its y-pair of corners, 2 (-V sigma w) with the
+    // y-weights cancelled: f = -V sigma (+-1/(2h), 0, +-1/(2h)).
+    const double c2 = -volume / (2.0 * g.h);
+    double gx[3], gz[3];
+#pragma GCC unroll 3
+    for (int a = 0; a < 3; ++a) {
+      gx[a] = c2 * sigma(a, 0);
+      gz[a] = c2 * sigma(a, 2);
+    }
+    const auto n = plane_corners(g, i, ghost ? 0 : k);
+#pragma GCC unroll 4
+    for (int corner = 0; corner < 4; ++corner) {
+      const bool top = corner & 2;
+      if (ghost && !top) continue;
+      double* f = &force[3 * (ghost ? n[corner - 2] : n[corner])];
+#pragma GCC unroll 3
+      for (int a = 0; a < 3; ++a) f[a] += (corner & 1 ? gx[a] : -gx[a]) + (top ? gz[a] : -gz[a]);
+    }
+    return;
+  }
   const double cx = -volume / (4.0 * g.h), cy = -volume / (4.0 * g.hy);
   double fx[3], fy[3], fz[3];
 #pragma GCC unroll 3
@@ -149,7 +201,6 @@ inline void add_internal_force(const Grid& g, const Eigen::Matrix3d& sigma, doub
     fy[a] = cy * sigma(a, 1);
     fz[a] = cx * sigma(a, 2);
   }
-  const bool ghost = k < 0;  // the ghost cell below the base: only its top corners (k = 0) exist
   const auto n = cell_corners(g, i, j, ghost ? 0 : k);
 #pragma GCC unroll 8
   for (int corner = 0; corner < 8; ++corner) {

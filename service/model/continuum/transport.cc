@@ -14,6 +14,17 @@ std::vector<double> cell_velocities(const Grid& g, const std::vector<double>& no
 
 void cell_velocities(const Grid& g, const std::vector<double>& node_velocity, std::vector<double>& out) {
   out.resize(3 * g.cells());
+  if (g.ny == 1) {  // plane: the mean of the 4 nodes, each a y-pair of corners
+    for (int k = 0; k < g.nz; ++k)
+      for (int i = 0; i < g.nx; ++i) {
+        const auto n = plane_corners(g, i, k);
+        double* u = &out[3 * g.cell(i, 0, k)];
+        for (int q = 0; q < 3; ++q)
+          u[q] = 0.25 * ((node_velocity[3 * n[0] + q] + node_velocity[3 * n[1] + q]) +
+                         (node_velocity[3 * n[2] + q] + node_velocity[3 * n[3] + q]));
+      }
+    return;
+  }
   for (int k = 0; k < g.nz; ++k)
     for (int j = 0; j < g.ny; ++j)
       for (int i = 0; i < g.nx; ++i) {
@@ -61,11 +72,15 @@ PhiTransportResult advect_phi(const Grid& g, const std::vector<double>& node_vel
   scratch.old = phi;
   const std::vector<double>& old = scratch.old;
   auto node_u = [&](int i, int j, int k, int comp) { return node_velocity[3 * g.node(i, j, k) + comp]; };
-  // Face-normal velocity: mean of the 4 nodes of the face.
+  // Face-normal velocity: mean of the 4 nodes of the face; on a plane grid
+  // (ny = 1) its y-pair of nodes is one node: the mean of the other 2.
+  const bool plane = g.ny == 1;
   auto ux_face = [&](int i, int j, int k) {  // x-face at x = i h of cell row (j, k)
+    if (plane) return 0.5 * (node_u(i, 0, k, 0) + node_u(i, 0, k + 1, 0));
     return 0.25 * (node_u(i, j, k, 0) + node_u(i, j + 1, k, 0) + node_u(i, j, k + 1, 0) + node_u(i, j + 1, k + 1, 0));
   };
   auto uz_face = [&](int i, int j, int k) {  // z-face at z = k h
+    if (plane) return 0.5 * (node_u(i, 0, k, 2) + node_u(i + 1, 0, k, 2));
     return 0.25 * (node_u(i, j, k, 2) + node_u(i + 1, j, k, 2) + node_u(i, j + 1, k, 2) + node_u(i + 1, j + 1, k, 2));
   };
   auto uy_face = [&](int i, int j, int k) {  // y-face at y = j hy
