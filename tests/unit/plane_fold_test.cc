@@ -204,8 +204,15 @@ TEST(PlaneFold, PhasesMatchTheGeneralPath) {
 
     before1 = s1.phi;
     before2 = s2.phi;
+    std::vector<double> level_set_before = s1.level_set;
     one.transport();
     two.transport();
+    double phi_change = 0, level_set_change = 0;
+    for (size_t c = 0; c < g1.cells(); ++c) {
+      phi_change = std::max(phi_change, std::abs(s1.phi[c] - before1[c]));
+      level_set_change = std::max(level_set_change, std::abs(s1.level_set[c] - level_set_before[c]));
+    }
+    std::printf("  (largest change: phi %.2g, level set %.2g)\n", phi_change, level_set_change);
     expect_close(cell_difference(g1, minus(s1.phi, before1), g2, minus(s2.phi, before2), 1), "transport: phi change");
     expect_close(cell_difference(g1, s1.level_set, g2, s2.level_set, 1), "transport: level set");
   }

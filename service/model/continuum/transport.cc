@@ -1,6 +1,7 @@
 #include "model/continuum/transport.hh"
 
 #include <algorithm>
+#include <type_traits>
 
 #include "model/continuum/discrete_operators.hh"
 
@@ -56,13 +57,21 @@ void advect_upwind(const Grid& g, const std::vector<double>& cell_velocity, doub
         const size_t mx = ux > 0 ? take(i > 0, c - 1) : take(i + 1 < g.nx, c + 1);
         const size_t mz = uz > 0 ? take(k > 0, c - size_t(g.nx) * g.ny) : take(k + 1 < g.nz, c + size_t(g.nx) * g.ny);
         const size_t my = g.ny > 1 ? (uy > 0 ? take(true, y_minus + i) : take(true, y_plus + i)) : c;
-        for (int q = 0; q < n; ++q) {
-          const double v = old[n * c + q];
-          // u dq/dx upwind = |u| (q_c - q_upwind) / h
-          const double rate = std::abs(ux) * (v - old[n * mx + q]) / g.h + std::abs(uy) * (v - old[n * my + q]) / g.hy +
-                              std::abs(uz) * (v - old[n * mz + q]) / g.h;
-          field[n * c + q] = v - dt * rate;
-        }
+        auto update = [&](auto with_y) {
+          for (int q = 0; q < n; ++q) {
+            const double v = old[n * c + q];
+            // u dq/dx upwind = |u| (q_c - q_upwind) / h
+            double rate = std::abs(ux) * (v - old[n * mx + q]) / g.h;
+            if constexpr (with_y) rate += std::abs(uy) * (v - old[n * my + q]) / g.hy;
+            rate += std::abs(uz) * (v - old[n * mz + q]) / g.h;
+            field[n * c + q] = v - dt * rate;
+          }
+        };
+        // A plane grid (ny = 1) has no y-neighbour (my = c): its y term is exactly 0.
+        if (g.ny > 1)
+          update(std::true_type{});
+        else
+          update(std::false_type{});
       }
     }
 }
