@@ -29,6 +29,18 @@ struct Grid {
 
   size_t cell(int i, int j, int k) const { return (size_t(k) * ny + j) * nx + i; }
   size_t node(int i, int j, int k) const { return (size_t(k) * ny + wrap_y(j)) * (nx + 1) + i; }
+  /// (i, j, k) of cell index c, the inverse of cell(); one division on a plane grid (ny = 1).
+  void cell_ijk(size_t c, int& i, int& j, int& k) const {
+    const size_t row = c / size_t(nx);  // k ny + j
+    i = int(c - row * size_t(nx));
+    if (ny == 1) {
+      j = 0;
+      k = int(row);
+      return;
+    }
+    j = int(row % size_t(ny));
+    k = int(row / size_t(ny));
+  }
   /// j folded into 0..ny-1 (periodic y); cheap for the neighbours j in -ny..2ny-1.
   int wrap_y(int j) const {
     if (j < 0) j += ny;

@@ -128,6 +128,22 @@ std::vector<double> minus(const std::vector<double>& a, const std::vector<double
   return d;
 }
 
+TEST(PlaneFold, CellIndexInvertsCell) {
+  for (int ny : {1, 3}) {
+    Grid g;
+    g.nx = 5;
+    g.ny = ny;
+    g.nz = 4;
+    for (int k = 0; k < g.nz; ++k)
+      for (int j = 0; j < g.ny; ++j)
+        for (int i = 0; i < g.nx; ++i) {
+          int ci = -1, cj = -1, ck = -1;
+          g.cell_ijk(g.cell(i, j, k), ci, cj, ck);
+          EXPECT_TRUE(ci == i && cj == j && ck == k) << "ny " << ny << ": cell (" << i << ", " << j << ", " << k << ")";
+        }
+  }
+}
+
 TEST(PlaneFold, OperatorsMatchTheGeneralPath) {
   ContinuumSolver one(silo(1)), two(silo(2));
   const Grid& g1 = one.grid();

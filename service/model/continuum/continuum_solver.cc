@@ -437,7 +437,8 @@ void ContinuumSolver::trial_stress(bool frozen) {
   for_cell_blocks([&](size_t first, size_t end) {
     for (size_t c = first; c < end; ++c) {
       if (!stress_cell_[c]) continue;
-      const int i = int(c % g.nx), j = int((c / g.nx) % g.ny), k = int(c / (size_t(g.nx) * g.ny));
+      int i, j, k;
+      g.cell_ijk(c, i, j, k);
       double L[9];
       velocity_gradient(g, state_.velocity, i, j, k, L);
       SymTensor old;

@@ -63,7 +63,8 @@ FluiditySolveReport FluiditySolver::solve(const Grid& g, const std::vector<char>
   first_.resize(n + 1);
   for (size_t m = 0; m < n; ++m) {
     const size_t c = cell_[m];
-    const int i = int(c % g.nx), j = int((c / g.nx) % g.ny), k = int(c / (size_t(g.nx) * g.ny));
+    int i, j, k;
+    g.cell_ijk(c, i, j, k);
     first_[m] = unsigned(neighbour_.size());
     auto take = [&](int ii, int jj, int kk, double w) {
       const size_t nb = g.cell(ii, jj, kk);
