@@ -1,6 +1,7 @@
 #include "model/continuum/transport.hh"
 
 #include <algorithm>
+#include <type_traits>
 
 #include "model/continuum/discrete_operators.hh"
 
@@ -14,6 +15,17 @@ std::vector<double> cell_velocities(const Grid& g, const std::vector<double>& no
 
 void cell_velocities(const Grid& g, const std::vector<double>& node_velocity, std::vector<double>& out) {
   out.resize(3 * g.cells());
+  if (g.ny == 1) {  // plane: the mean of the 4 nodes, each a y-pair of corners
+    for (int k = 0; k < g.nz; ++k)
+      for (int i = 0; i < g.nx; ++i) {
+        const auto n = plane_corners(g, i, k);
+        double* u = &out[3 * g.cell(i, 0, k)];
+        for (int q = 0; q < 3; ++q)
+          u[q] = 0.25 * ((node_velocity[3 * n[0] + q] + node_velocity[3 * n[1] + q]) +
+                         (node_velocity[3 * n[2] + q] + node_velocity[3 * n[3] + q]));
+      }
+    return;
+  }
   for (int k = 0; k < g.nz; ++k)
     for (int j = 0; j < g.ny; ++j)
       for (int i = 0; i < g.nx; ++i) {
@@ -45,13 +57,21 @@ void advect_upwind(const Grid& g, const std::vector<double>& cell_velocity, doub
         const size_t mx = ux > 0 ? take(i > 0, c - 1) : take(i + 1 < g.nx, c + 1);
         const size_t mz = uz > 0 ? take(k > 0, c - size_t(g.nx) * g.ny) : take(k + 1 < g.nz, c + size_t(g.nx) * g.ny);
         const size_t my = g.ny > 1 ? (uy > 0 ? take(true, y_minus + i) : take(true, y_plus + i)) : c;
-        for (int q = 0; q < n; ++q) {
-          const double v = old[n * c + q];
-          // u dq/dx upwind = |u| (q_c - q_upwind) / h
-          const double rate = std::abs(ux) * (v - old[n * mx + q]) / g.h + std::abs(uy) * (v - old[n * my + q]) / g.hy +
-                              std::abs(uz) * (v - old[n * mz + q]) / g.h;
-          field[n * c + q] = v - dt * rate;
-        }
+        auto update = [&](auto with_y) {
+          for (int q = 0; q < n; ++q) {
+            const double v = old[n * c + q];
+            // u dq/dx upwind = |u| (q_c - q_upwind) / h
+            double rate = std::abs(ux) * (v - old[n * mx + q]) / g.h;
+            if constexpr (with_y) rate += std::abs(uy) * (v - old[n * my + q]) / g.hy;
+            rate += std::abs(uz) * (v - old[n * mz + q]) / g.h;
+            field[n * c + q] = v - dt * rate;
+          }
+        };
+        // A plane grid (ny = 1) has no y-neighbour (my = c): its y term is exactly 0.
+        if (g.ny > 1)
+          update(std::true_type{});
+        else
+          update(std::false_type{});
       }
     }
 }
@@ -61,11 +81,15 @@ PhiTransportResult advect_phi(const Grid& g, const std::vector<double>& node_vel
   scratch.old = phi;
   const std::vector<double>& old = scratch.old;
   auto node_u = [&](int i, int j, int k, int comp) { return node_velocity[3 * g.node(i, j, k) + comp]; };
-  // Face-normal velocity: mean of the 4 nodes of the face.
+  // Face-normal velocity: mean of the 4 nodes of the face; on a plane grid
+  // (ny = 1) its y-pair of nodes is one node: the mean of the other 2.
+  const bool plane = g.ny == 1;
   auto ux_face = [&](int i, int j, int k) {  // x-face at x = i h of cell row (j, k)
+    if (plane) return 0.5 * (node_u(i, 0, k, 0) + node_u(i, 0, k + 1, 0));
     return 0.25 * (node_u(i, j, k, 0) + node_u(i, j + 1, k, 0) + node_u(i, j, k + 1, 0) + node_u(i, j + 1, k + 1, 0));
   };
   auto uz_face = [&](int i, int j, int k) {  // z-face at z = k h
+    if (plane) return 0.5 * (node_u(i, 0, k, 2) + node_u(i + 1, 0, k, 2));
     return 0.25 * (node_u(i, j, k, 2) + node_u(i + 1, j, k, 2) + node_u(i, j + 1, k, 2) + node_u(i + 1, j + 1, k, 2));
   };
   auto uy_face = [&](int i, int j, int k) {  // y-face at y = j hy
