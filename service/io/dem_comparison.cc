@@ -14,6 +14,13 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 bool finite(double v) { return std::isfinite(v); }
 
+/// Calls f(ix, iz, q) for every reference cell, q = iz * nx + ix.
+template <class F>
+void for_each_cell(int nx, int nz, F&& f) {
+  for (int iz = 0; iz < nz; ++iz)
+    for (int ix = 0; ix < nx; ++ix) f(ix, iz, static_cast<size_t>(iz) * nx + ix);
+}
+
 /// Accumulates sum (m - d)^2 and sum d^2 for a relative L2 error.
 struct L2 {
   double diff = 0, ref = 0;
@@ -163,22 +170,20 @@ FieldMetrics compare_fields(const std::vector<DemCell>& model, const std::vector
   L2 vmat, vflow, s, sxx, szz, sxz;
   double phi_sum = 0;
   int phi_cells = 0;
-  for (int iz = 0; iz < nz; ++iz)
-    for (int ix = 0; ix < nx; ++ix) {
-      const size_t q = static_cast<size_t>(iz) * nx + ix;
-      const DemCell& m = model[q];
-      const DemCell& d = dem[q];
-      const CellClass c = classify_cell(m, d, ix, iz, nx);
-      if (c.velocity_material) vmat.add(m.vx, d.vx), vmat.add(m.vz, d.vz), ++vmat.cells;
-      if (c.velocity_flowing) vflow.add(m.vx, d.vx), vflow.add(m.vz, d.vz), ++vflow.cells;
-      if (c.phi) phi_sum += std::abs(m.phi - d.phi), ++phi_cells;
-      if (c.stress) {
-        s.add(m.sxx, d.sxx), s.add(m.szz, d.szz), s.add(m.sxz, d.sxz), ++s.cells;
-        sxx.add(m.sxx, d.sxx), ++sxx.cells;
-        szz.add(m.szz, d.szz), ++szz.cells;
-        sxz.add(m.sxz, d.sxz), ++sxz.cells;
-      }
+  for_each_cell(nx, nz, [&](int ix, int iz, size_t q) {
+    const DemCell& m = model[q];
+    const DemCell& d = dem[q];
+    const CellClass c = classify_cell(m, d, ix, iz, nx);
+    if (c.velocity_material) vmat.add(m.vx, d.vx), vmat.add(m.vz, d.vz), ++vmat.cells;
+    if (c.velocity_flowing) vflow.add(m.vx, d.vx), vflow.add(m.vz, d.vz), ++vflow.cells;
+    if (c.phi) phi_sum += std::abs(m.phi - d.phi), ++phi_cells;
+    if (c.stress) {
+      s.add(m.sxx, d.sxx), s.add(m.szz, d.szz), s.add(m.sxz, d.sxz), ++s.cells;
+      sxx.add(m.sxx, d.sxx), ++sxx.cells;
+      szz.add(m.szz, d.szz), ++szz.cells;
+      sxz.add(m.sxz, d.sxz), ++sxz.cells;
     }
+  });
   FieldMetrics out;
   out.velocity_material = vmat.metric();
   out.velocity_flowing = vflow.metric();
@@ -198,12 +203,10 @@ std::string cell_table(const std::vector<DemCell>& model, const std::vector<DemC
   const auto squared_error = [](const DemCell& m, const DemCell& d) {
     return (m.vx - d.vx) * (m.vx - d.vx) + (m.vz - d.vz) * (m.vz - d.vz);
   };
-  for (int iz = 0; iz < nz; ++iz)
-    for (int ix = 0; ix < nx; ++ix) {
-      const size_t q = static_cast<size_t>(iz) * nx + ix;
-      if (classify_cell(model[q], reference[q], ix, iz, nx).velocity_flowing)
-        flowing_sum += squared_error(model[q], reference[q]);
-    }
+  for_each_cell(nx, nz, [&](int ix, int iz, size_t q) {
+    if (classify_cell(model[q], reference[q], ix, iz, nx).velocity_flowing)
+      flowing_sum += squared_error(model[q], reference[q]);
+  });
   std::string out =
       "# granflow compare --cells: the time-averaged fields per reference cell, model (_m) beside the reference "
       "(_r)\n"
@@ -214,18 +217,16 @@ std::string cell_table(const std::vector<DemCell>& model, const std::vector<DemC
       "# of squares (the shares add up to 1; nan outside the flowing cells, and everywhere if that sum is 0)\n"
       "# ix iz x z phi_m phi_r vx_m vx_r vz_m vz_r sxx_m sxx_r szz_m szz_r sxz_m sxz_r in_flowing in_phi in_stress "
       "v_share\n";
-  for (int iz = 0; iz < nz; ++iz)
-    for (int ix = 0; ix < nx; ++ix) {
-      const size_t q = static_cast<size_t>(iz) * nx + ix;
-      const DemCell& m = model[q];
-      const DemCell& r = reference[q];
-      const CellClass c = classify_cell(m, r, ix, iz, nx);
-      const double share = c.velocity_flowing && flowing_sum > 0 ? squared_error(m, r) / flowing_sum : kNaN;
-      out += fmt::format("{} {} {:g} {:g} {:.6g} {:.6g} {:.6g} {:.6g} {:.6g} {:.6g} {:.6g} {:.6g} {:.6g} {:.6g} "
-                         "{:.6g} {:.6g} {} {} {} {:.6g}\n",
-                         ix, iz, (ix + 0.5) * cell, (iz + 0.5) * cell, m.phi, r.phi, m.vx, r.vx, m.vz, r.vz, m.sxx,
-                         r.sxx, m.szz, r.szz, m.sxz, r.sxz, int(c.velocity_flowing), int(c.phi), int(c.stress), share);
-    }
+  for_each_cell(nx, nz, [&](int ix, int iz, size_t q) {
+    const DemCell& m = model[q];
+    const DemCell& r = reference[q];
+    const CellClass c = classify_cell(m, r, ix, iz, nx);
+    const double share = c.velocity_flowing && flowing_sum > 0 ? squared_error(m, r) / flowing_sum : kNaN;
+    out += fmt::format("{} {} {:g} {:g} {:.6g} {:.6g} {:.6g} {:.6g} {:.6g} {:.6g} {:.6g} {:.6g} {:.6g} {:.6g} "
+                       "{:.6g} {:.6g} {} {} {} {:.6g}\n",
+                       ix, iz, (ix + 0.5) * cell, (iz + 0.5) * cell, m.phi, r.phi, m.vx, r.vx, m.vz, r.vz, m.sxx,
+                       r.sxx, m.szz, r.szz, m.sxz, r.sxz, int(c.velocity_flowing), int(c.phi), int(c.stress), share);
+  });
   return out;
 }
 
