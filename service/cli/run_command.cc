@@ -129,9 +129,14 @@ void run_model(const RunOptions& o, const Scene& scene, RunSummary& summary, std
       if (const char* user = std::getenv("USER"); user && *user) recording.author = user;
       recording.creator_version = GRANFLOW_VERSION;
     }
-    // Written on a thread of its own: the frames' compression overlaps with the stepping.
+    // Written on a thread of its own, with its ParaView sidecar: the frames'
+    // compression and the sidecar's datasets overlap with the stepping.
+    SidecarLayout sidecar;
+    sidecar.nx = g.nx, sidecar.ny = g.ny, sidecar.nz = g.nz, sidecar.h = g.h, sidecar.hy = g.hy;
+    sidecar.particle_rows = model->coupled() ? recording.max_particles : 0;
     writer = std::make_unique<SessionWriterThread>(
-        std::make_unique<SessionWriter>(o.out, g, scene_to_toml(scene), model->coupled() ? &recording : nullptr));
+        std::make_unique<SessionWriter>(o.out, g, scene_to_toml(scene), model->coupled() ? &recording : nullptr),
+        sidecar);
     logger("io")->info("recording to {} every {:g} tau{}", o.out, o.frame_every,
                        snapshot_every > 0 ? fmt::format(", particles every {:g} tau", snapshot_every) : "");
     record_frame(*writer, *model);
@@ -292,12 +297,11 @@ int run_command(const RunOptions& o) {
     }
     summary.frames = writer->frames(), summary.snapshots = writer->snapshots();
   }
-  writer.reset();
   if (summary.frames > 0) {
     // The ParaView sidecar of what was recorded, also after a failure or an interrupt.
     try {
       const Stopwatch xdmf_clock;
-      const XdmfSidecar s = write_xdmf_sidecar(o.out);
+      const XdmfSidecar s = writer->finish_sidecar();
       logger("io")->info("XDMF sidecar {} ({} frames, {} particle snapshots, {:.3g} MB, {:.3g} s)", s.xdmf_path,
                          s.frames, s.snapshots, double(s.bytes) / 1e6, xdmf_clock.seconds());
     } catch (const std::exception& e) {

@@ -10,8 +10,25 @@
 
 namespace granflow {
 
-SessionWriterThread::SessionWriterThread(std::unique_ptr<SessionWriter> writer)
-    : writer_(std::move(writer)), thread_([this] { loop(); }) {}
+namespace {
+/// The sidecar builder of the session at `path`, or null with the reason in `failure`.
+std::unique_ptr<XdmfSidecarBuilder> make_sidecar(const std::string& path, const std::optional<SidecarLayout>& layout,
+                                                 std::exception_ptr& failure) {
+  if (!layout) return nullptr;
+  try {
+    return std::make_unique<XdmfSidecarBuilder>(path, *layout);
+  } catch (...) {
+    failure = std::current_exception();
+    return nullptr;
+  }
+}
+}  // namespace
+
+SessionWriterThread::SessionWriterThread(std::unique_ptr<SessionWriter> writer, std::optional<SidecarLayout> sidecar)
+    : writer_(std::move(writer)),
+      sidecar_(make_sidecar(writer_->path(), sidecar, sidecar_failure_)),
+      had_sidecar_(sidecar.has_value()),
+      thread_([this] { loop(); }) {}
 
 SessionWriterThread::~SessionWriterThread() {
   stop_and_join();
@@ -69,6 +86,7 @@ void SessionWriterThread::loop() {
     } catch (...) {
       failed = std::current_exception();
     }
+    if (!failed) add_to_sidecar(item);
     lock.lock();
     if (failed) {
       failure_ = failed;
@@ -79,6 +97,25 @@ void SessionWriterThread::loop() {
     (std::holds_alternative<OwnedFrame>(queue_.front()) ? frames_written_ : snapshots_written_)++;
     queue_.pop_front();
     changed_.notify_all();
+  }
+}
+
+void SessionWriterThread::add_to_sidecar(const Item& item) {
+  if (!sidecar_) return;
+  try {
+    if (const auto* f = std::get_if<OwnedFrame>(&item)) {
+      // The values the session holds (float32), so the derived speed and
+      // pressure are those a sidecar made from the file would compute.
+      sidecar_velocity_.assign(f->velocity.begin(), f->velocity.end());
+      sidecar_stress_.assign(f->stress.begin(), f->stress.end());
+      sidecar_->add_frame(f->time, sidecar_velocity_, sidecar_stress_);
+    } else {
+      const Snapshot& s = std::get<Snapshot>(item);
+      sidecar_->add_snapshot(s.time, int64_t(s.particles.size()));
+    }
+  } catch (...) {
+    sidecar_failure_ = std::current_exception();
+    sidecar_.reset();  // its temporaries go; the session goes on
   }
 }
 
@@ -107,6 +144,14 @@ void SessionWriterThread::close() {
   stop_and_join();
   rethrow_failure();
   writer_->close();
+}
+
+XdmfSidecar SessionWriterThread::finish_sidecar() {
+  if (!had_sidecar_ || thread_.joinable()) throw std::logic_error("finish_sidecar(): no sidecar, or before close()");
+  if (sidecar_failure_) std::rethrow_exception(sidecar_failure_);
+  if (!sidecar_) throw std::logic_error("finish_sidecar() twice");
+  const std::unique_ptr<XdmfSidecarBuilder> sidecar = std::move(sidecar_);
+  return sidecar->finish();
 }
 
 long SessionWriterThread::frames() const {

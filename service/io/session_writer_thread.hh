@@ -19,12 +19,15 @@
 #include <exception>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <thread>
 #include <variant>
+#include <vector>
 
 #include "io/owned_frame.hh"
 #include "io/session_writer.hh"
+#include "io/xdmf_sidecar.hh"
 
 namespace granflow {
 
@@ -35,8 +38,13 @@ class SessionWriterThread {
   static constexpr size_t kMaxPending = 4;
 
   /// Takes over `writer` (already created: a file that cannot be made fails
-  /// in the caller's thread) and starts the writer thread.
-  explicit SessionWriterThread(std::unique_ptr<SessionWriter> writer);
+  /// in the caller's thread) and starts the writer thread. With a `sidecar`
+  /// layout, the session's XDMF sidecar (default path) is built too: the thread
+  /// adds every frame and snapshot it has written (xdmf_sidecar.hh), so nothing
+  /// is read back at the end; a sidecar that cannot be made is reported by
+  /// finish_sidecar(), the session is written all the same.
+  explicit SessionWriterThread(std::unique_ptr<SessionWriter> writer,
+                               std::optional<SidecarLayout> sidecar = std::nullopt);
   /// Writes what is queued, closes the file and joins (errors are swallowed:
   /// call close() to see them).
   ~SessionWriterThread();
@@ -51,6 +59,11 @@ class SessionWriterThread {
   /// Writes what is queued, closes the file, joins; rethrows a write's
   /// failure (once: a second call returns). Further appends are errors.
   void close();
+
+  /// After close(): puts the sidecar of the frames written in place and says
+  /// what it wrote; rethrows the sidecar's own failure (the session's writes
+  /// go on without it). std::logic_error without a sidecar or before close().
+  XdmfSidecar finish_sidecar();
 
   long frames_queued() const { return frames_queued_; }        ///< frames handed to append()
   long snapshots_queued() const { return snapshots_queued_; }  ///< snapshots handed to append_particles()
@@ -68,10 +81,15 @@ class SessionWriterThread {
 
   void push(Item item);
   void loop();                     ///< the writer thread
+  void add_to_sidecar(const Item& item);  ///< writer thread: after `item` was written
   void stop_and_join();
   void rethrow_failure();          ///< caller's thread: a failed write's exception (every call after it)
 
   std::unique_ptr<SessionWriter> writer_;  ///< used by the writer thread only until it is joined
+  std::exception_ptr sidecar_failure_;           ///< likewise: why the sidecar was dropped (before sidecar_: its initializer sets it)
+  std::unique_ptr<XdmfSidecarBuilder> sidecar_;  ///< likewise; null: none, or dropped after its failure
+  bool had_sidecar_ = false;                     ///< a sidecar was asked for
+  std::vector<float> sidecar_velocity_, sidecar_stress_;  ///< writer thread: a frame's fields as the session holds them
   long frames_queued_ = 0, snapshots_queued_ = 0;
   bool closed_ = false;
 

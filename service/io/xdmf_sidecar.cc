@@ -10,6 +10,7 @@
 #include <cstring>
 #include <filesystem>
 #include <limits>
+#include <span>
 #include <vector>
 
 #include <H5Cpp.h>
@@ -18,6 +19,7 @@
 
 #include "io/hdf5_errors.hh"
 #include "model/errors.hh"
+#include "model/verify.hh"
 
 namespace granflow {
 
@@ -268,106 +270,6 @@ struct TemporaryGuard {
   }
 };
 
-/// Writes the companion (see the header) to `path`; `session_name` is the session
-/// file relative to the companion's directory.
-void write_companion(const std::string& path, const H5::H5File& session, const SessionLayout& s,
-                     const std::string& session_name, const std::string& session_path) {
-  const float nan = std::numeric_limits<float>::quiet_NaN();
-  const int64_t no_id = -1;
-  const hsize_t nz = s.nz, ny = s.ny, nx = s.nx;
-  H5::H5File out = hdf5_guard(path, "cannot create the XDMF companion", [&] {
-    // HDF5 1.10 format (virtual datasets need it anyway): compact headers and
-    // single-chunk indexes keep the thousands of small datasets small. Each
-    // dataset leaves the metadata cache when closed: kept, their decoded virtual
-    // layouts grew the heap by 25 MB, page by page.
-    H5::FileAccPropList access;
-    access.setLibverBounds(H5F_LIBVER_V110, H5F_LIBVER_V110);
-    checked(H5Pset_evict_on_close(access.getId(), true), "H5Pset_evict_on_close");
-    return H5::H5File(path, H5F_ACC_TRUNC, H5::FileCreatPropList::DEFAULT, access);
-  });
-  H5::DataSet velocity_ds, stress_ds;
-  hdf5_read_guard(session_path, "reading /frames", [&] {
-    velocity_ds = session.openDataSet("/frames/velocity");
-    stress_ds = session.openDataSet("/frames/stress");
-    return 0;
-  });
-  const hsize_t frames = s.time.size(), block = std::max<hsize_t>(1, kReadBlockBytes / (s.cells() * 9 * sizeof(float)));
-  std::vector<float> velocity, stress, speed(s.cells()), pressure(s.cells());
-  for (hsize_t k = 0; k < frames; ++k) {
-    const hsize_t first = k - k % block;  // the block holding frame k
-    if (k == first) {
-      const hsize_t n = std::min(block, frames - first);
-      hdf5_read_guard(session_path, fmt::format("reading frames {} to {}", first, first + n - 1), [&] {
-        read_frames(velocity_ds, s, first, n, 3, velocity);
-        read_frames(stress_ds, s, first, n, 6, stress);
-        return 0;
-      });
-    }
-    const float* v = velocity.data() + (k - first) * s.cells() * 3;
-    const float* sigma = stress.data() + (k - first) * s.cells() * 6;
-    for (hsize_t c = 0; c < s.cells(); ++c) {
-      const double vx = v[3 * c], vy = v[3 * c + 1], vz = v[3 * c + 2];
-      speed[c] = float(std::sqrt(vx * vx + vy * vy + vz * vz));
-      pressure[c] = float(-(double(sigma[6 * c]) + sigma[6 * c + 1] + sigma[6 * c + 2]) / 3.0);
-    }
-    hdf5_guard(path, fmt::format("writing frame {} of the XDMF companion", k), [&] {
-      H5::Group g = out.createGroup(fmt::format("/frame_{}", k));
-      const std::vector<hsize_t> scalar{nz, ny, nx};
-      const VirtualMapping whole{{{0, 0, 0}, scalar}, {{k, 0, 0, 0}, {1, nz, ny, nx}}};
-      create_virtual(g, "phi", H5::PredType::IEEE_F32LE, scalar, session_name, "/frames/phi", s.phi_dims, {whole}, &nan);
-      create_virtual(g, "surface", H5::PredType::IEEE_F32LE, scalar, session_name, "/frames/surface", s.surface_dims,
-                     {whole}, &nan);
-      if (!s.solid_dims.empty())
-        create_virtual(g, "solid", H5::PredType::IEEE_F32LE, scalar, session_name, "/frames/solid", s.solid_dims,
-                       {whole}, &nan);
-      const VirtualMapping vectors{{{0, 0, 0, 0}, {nz, ny, nx, 3}}, {{k, 0, 0, 0, 0}, {1, nz, ny, nx, 3}}};
-      create_virtual(g, "velocity", H5::PredType::IEEE_F32LE, {nz, ny, nx, 3}, session_name, "/frames/velocity",
-                     s.velocity_dims, {vectors}, &nan);
-      std::vector<VirtualMapping> tensor;
-      for (hsize_t q = 0; q < 6; ++q)
-        tensor.push_back({{{0, 0, 0, q}, {nz, ny, nx, 1}}, {{k, 0, 0, 0, kTensor6FromSession[q]}, {1, nz, ny, nx, 1}}});
-      create_virtual(g, "stress", H5::PredType::IEEE_F32LE, {nz, ny, nx, 6}, session_name, "/frames/stress",
-                     s.stress_dims, tensor, &nan);
-      write_floats(g, "speed", scalar, speed);
-      write_floats(g, "pressure", scalar, pressure);
-      return 0;
-    });
-  }
-  if (s.particles) hdf5_guard(path, "writing the particle snapshots of the XDMF companion", [&] {
-    // Vertex numbers 0 .. Nmax-1: each snapshot's Polyvertex connectivity is its first n.
-    const hsize_t rows = s.id_dims[1];
-    std::vector<int64_t> numbers(rows);
-    for (hsize_t i = 0; i < rows; ++i) numbers[i] = int64_t(i);
-    {
-      H5::DataSpace space(1, &rows);
-      H5::DSetCreatPropList props;
-      const hsize_t chunk = std::max<hsize_t>(1, std::min<hsize_t>(rows, 1 << 16));
-      props.setChunk(1, &chunk);
-      props.setDeflate(kDeflateLevel);
-      out.createDataSet("/vertex_numbers", H5::PredType::STD_I64LE, space, props)
-          .write(numbers.data(), H5::PredType::NATIVE_INT64);
-    }
-    for (hsize_t k = 0; k < s.snapshot_time.size(); ++k) {
-      const hsize_t n = s.present[k];
-      if (n == 0) continue;  // not listed in the XDMF file (no empty grids)
-      H5::Group g = out.createGroup(fmt::format("/snapshot_{}", k));
-      create_virtual(g, "position", H5::PredType::IEEE_F32LE, {n, 3}, session_name, "/particles/all/position/value",
-                     s.position_dims, {{{{0, 0}, {n, 3}}, {{k, 0, 0}, {1, n, 3}}}}, &nan);
-      create_virtual(g, "id", H5::PredType::STD_I64LE, {n}, session_name, "/particles/all/id/value", s.id_dims,
-                     {{{{0}, {n}}, {{k, 0}, {1, n}}}}, &no_id);
-      create_virtual(g, "diameter", H5::PredType::IEEE_F32LE, {n}, session_name, "/particles/all/diameter/value",
-                     s.diameter_dims, {{{{0}, {n}}, {{k, 0}, {1, n}}}}, &nan);
-      create_virtual(g, "vertices", H5::PredType::STD_I64LE, {n}, ".", "/vertex_numbers", {rows},
-                     {{{{0}, {n}}, {{0}, {n}}}}, &no_id);
-    }
-    return 0;
-  });
-  hdf5_guard(path, "cannot close the XDMF companion", [&] {
-    out.close();
-    return 0;
-  });
-}
-
 /// `<DataItem>` naming `dataset` of the companion.
 std::string data_item(const std::string& companion, const std::string& dataset, const std::string& dims,
                       const char* number_type = "Float", int precision = 4) {
@@ -471,38 +373,196 @@ std::string default_xdmf_path(const std::string& h5_path) {
   return fs::path(h5_path).replace_extension(".xdmf").string();
 }
 
-XdmfSidecar write_xdmf_sidecar(const std::string& h5_path, const std::string& xdmf_path_in) {
-  const std::string xdmf_path = xdmf_path_in.empty() ? default_xdmf_path(h5_path) : xdmf_path_in;
-  const fs::path xdmf = fs::absolute(xdmf_path);
-  const fs::path companion = fs::path(xdmf.string() + ".h5");
-  if (same_file(xdmf, h5_path) || same_file(companion, h5_path))
-    throw UsageError(fmt::format("{}: the sidecar would overwrite the session file itself", xdmf_path));
+struct XdmfSidecarBuilder::Impl {
+  std::string xdmf_path;           ///< as given (or the default beside the session)
+  fs::path xdmf, companion;        ///< absolute
+  std::string session_name;        ///< the session relative to the companion's directory
+  SessionLayout s;                 ///< the grid, and the frames and snapshots added so far
+  hsize_t rows = 0;                ///< particle rows per snapshot (0: no particles)
+  TemporaryGuard companion_tmp;    ///< the companion being written
+  H5::H5File out;
+  std::vector<float> speed, pressure;
+  bool finished = false;
+};
 
-  const H5::H5File session = open_session(h5_path);
-  const SessionLayout layout = read_layout(session, h5_path);
-
+XdmfSidecarBuilder::XdmfSidecarBuilder(const std::string& h5_path, const SidecarLayout& layout,
+                                       const std::string& xdmf_path_in)
+    : impl_(std::make_unique<Impl>()) {
+  Impl& m = *impl_;
+  m.xdmf_path = xdmf_path_in.empty() ? default_xdmf_path(h5_path) : xdmf_path_in;
+  m.xdmf = fs::absolute(m.xdmf_path);
+  m.companion = fs::path(m.xdmf.string() + ".h5");
+  if (same_file(m.xdmf, h5_path) || same_file(m.companion, h5_path))
+    throw UsageError(fmt::format("{}: the sidecar would overwrite the session file itself", m.xdmf_path));
   std::error_code ec;
-  const fs::path dir = xdmf.parent_path();
-  if (!fs::is_directory(dir, ec)) throw OutputError(fmt::format("{}: no such directory {}", xdmf_path, dir.string()));
+  const fs::path dir = m.xdmf.parent_path();
+  if (!fs::is_directory(dir, ec))
+    throw OutputError(fmt::format("{}: no such directory {}", m.xdmf_path, dir.string()));
   fs::path session_name = fs::relative(fs::absolute(h5_path), dir, ec);
   if (ec || session_name.empty()) session_name = fs::absolute(h5_path);
+  m.session_name = session_name.string();
 
-  TemporaryGuard companion_tmp{make_temporary(companion)};
-  write_companion(companion_tmp.path, session, layout, session_name.string(), h5_path);
-  TemporaryGuard xdmf_tmp{make_temporary(xdmf)};
-  write_text(xdmf_tmp.path, xdmf_text(layout, companion.filename().string()), xdmf_path);
-  commit(companion_tmp.path, companion);
-  companion_tmp.path.clear();
-  commit(xdmf_tmp.path, xdmf);
+  SessionLayout& s = m.s;
+  s.nx = layout.nx, s.ny = layout.ny, s.nz = layout.nz, s.h = layout.h, s.hy = layout.hy;
+  std::copy(layout.origin, layout.origin + 3, s.origin);
+  if (layout.solid) s.solid_dims = {1};  // only its presence is read below
+  s.particles = layout.particle_rows > 0;
+  m.rows = hsize_t(std::max<int64_t>(0, layout.particle_rows));
+  m.speed.resize(s.cells()), m.pressure.resize(s.cells());
+
+  install_hdf5_error_handler();
+  m.companion_tmp.path = make_temporary(m.companion);
+  const std::string& path = m.companion_tmp.path;
+  m.out = hdf5_guard(path, "cannot create the XDMF companion", [&] {
+    // HDF5 1.10 format (virtual datasets need it anyway): compact headers and
+    // single-chunk indexes keep the thousands of small datasets small. Each
+    // dataset leaves the metadata cache when closed: kept, their decoded virtual
+    // layouts grew the heap by 25 MB, page by page.
+    H5::FileAccPropList access;
+    access.setLibverBounds(H5F_LIBVER_V110, H5F_LIBVER_V110);
+    checked(H5Pset_evict_on_close(access.getId(), true), "H5Pset_evict_on_close");
+    return H5::H5File(path, H5F_ACC_TRUNC, H5::FileCreatPropList::DEFAULT, access);
+  });
+  if (s.particles) hdf5_guard(path, "writing the vertex numbers of the XDMF companion", [&] {
+    // Vertex numbers 0 .. Nmax-1: each snapshot's Polyvertex connectivity is its first n.
+    std::vector<int64_t> numbers(m.rows);
+    for (hsize_t i = 0; i < m.rows; ++i) numbers[i] = int64_t(i);
+    H5::DataSpace space(1, &m.rows);
+    H5::DSetCreatPropList props;
+    const hsize_t chunk = std::max<hsize_t>(1, std::min<hsize_t>(m.rows, 1 << 16));
+    props.setChunk(1, &chunk);
+    props.setDeflate(kDeflateLevel);
+    m.out.createDataSet("/vertex_numbers", H5::PredType::STD_I64LE, space, props)
+        .write(numbers.data(), H5::PredType::NATIVE_INT64);
+    return 0;
+  });
+}
+
+XdmfSidecarBuilder::~XdmfSidecarBuilder() = default;  // an unfinished companion's temporary is removed
+
+void XdmfSidecarBuilder::add_frame(double time, std::span<const float> velocity, std::span<const float> stress) {
+  Impl& m = *impl_;
+  SessionLayout& s = m.s;
+  VERIFY(!m.finished, "add_frame() on a finished sidecar");
+  VERIFY(velocity.size() == 3 * s.cells() && stress.size() == 6 * s.cells(), "frame fields of the wrong size");
+  for (hsize_t c = 0; c < s.cells(); ++c) {
+    const double vx = velocity[3 * c], vy = velocity[3 * c + 1], vz = velocity[3 * c + 2];
+    m.speed[c] = float(std::sqrt(vx * vx + vy * vy + vz * vz));
+    m.pressure[c] = float(-(double(stress[6 * c]) + stress[6 * c + 1] + stress[6 * c + 2]) / 3.0);
+  }
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  const hsize_t k = s.time.size(), nz = s.nz, ny = s.ny, nx = s.nx;
+  hdf5_guard(m.companion_tmp.path, fmt::format("writing frame {} of the XDMF companion", k), [&] {
+    H5::Group g = m.out.createGroup(fmt::format("/frame_{}", k));
+    // The session's frame k, in its series as they are now (k + 1 frames; they
+    // grow later, the mapped slice does not move).
+    const std::vector<hsize_t> scalar{nz, ny, nx}, scalar_source{k + 1, nz, ny, nx};
+    const VirtualMapping whole{{{0, 0, 0}, scalar}, {{k, 0, 0, 0}, {1, nz, ny, nx}}};
+    create_virtual(g, "phi", H5::PredType::IEEE_F32LE, scalar, m.session_name, "/frames/phi", scalar_source, {whole},
+                   &nan);
+    create_virtual(g, "surface", H5::PredType::IEEE_F32LE, scalar, m.session_name, "/frames/surface", scalar_source,
+                   {whole}, &nan);
+    if (!s.solid_dims.empty())
+      create_virtual(g, "solid", H5::PredType::IEEE_F32LE, scalar, m.session_name, "/frames/solid", scalar_source,
+                     {whole}, &nan);
+    const VirtualMapping vectors{{{0, 0, 0, 0}, {nz, ny, nx, 3}}, {{k, 0, 0, 0, 0}, {1, nz, ny, nx, 3}}};
+    create_virtual(g, "velocity", H5::PredType::IEEE_F32LE, {nz, ny, nx, 3}, m.session_name, "/frames/velocity",
+                   {k + 1, nz, ny, nx, 3}, {vectors}, &nan);
+    std::vector<VirtualMapping> tensor;
+    for (hsize_t q = 0; q < 6; ++q)
+      tensor.push_back({{{0, 0, 0, q}, {nz, ny, nx, 1}}, {{k, 0, 0, 0, kTensor6FromSession[q]}, {1, nz, ny, nx, 1}}});
+    create_virtual(g, "stress", H5::PredType::IEEE_F32LE, {nz, ny, nx, 6}, m.session_name, "/frames/stress",
+                   {k + 1, nz, ny, nx, 6}, tensor, &nan);
+    write_floats(g, "speed", scalar, m.speed);
+    write_floats(g, "pressure", scalar, m.pressure);
+    return 0;
+  });
+  s.time.push_back(time);
+}
+
+void XdmfSidecarBuilder::add_snapshot(double time, int64_t present) {
+  Impl& m = *impl_;
+  SessionLayout& s = m.s;
+  VERIFY(!m.finished, "add_snapshot() on a finished sidecar");
+  VERIFY(s.particles && present >= 0 && hsize_t(present) <= m.rows, "a snapshot of a session without those particles");
+  const hsize_t k = s.snapshot_time.size(), n = hsize_t(present), rows = m.rows;
+  if (n > 0) hdf5_guard(m.companion_tmp.path, "writing the particle snapshots of the XDMF companion", [&] {
+    const float nan = std::numeric_limits<float>::quiet_NaN();
+    const int64_t no_id = -1;
+    // The rows present of the session's snapshot k (no reader meets the NaN rows).
+    H5::Group g = m.out.createGroup(fmt::format("/snapshot_{}", k));
+    create_virtual(g, "position", H5::PredType::IEEE_F32LE, {n, 3}, m.session_name, "/particles/all/position/value",
+                   {k + 1, rows, 3}, {{{{0, 0}, {n, 3}}, {{k, 0, 0}, {1, n, 3}}}}, &nan);
+    create_virtual(g, "id", H5::PredType::STD_I64LE, {n}, m.session_name, "/particles/all/id/value", {k + 1, rows},
+                   {{{{0}, {n}}, {{k, 0}, {1, n}}}}, &no_id);
+    create_virtual(g, "diameter", H5::PredType::IEEE_F32LE, {n}, m.session_name, "/particles/all/diameter/value",
+                   {k + 1, rows}, {{{{0}, {n}}, {{k, 0}, {1, n}}}}, &nan);
+    create_virtual(g, "vertices", H5::PredType::STD_I64LE, {n}, ".", "/vertex_numbers", {rows},
+                   {{{{0}, {n}}, {{0}, {n}}}}, &no_id);
+    return 0;
+  });
+  s.snapshot_time.push_back(time);
+  s.present.push_back(n);
+}
+
+long XdmfSidecarBuilder::frames() const { return long(impl_->s.time.size()); }
+
+XdmfSidecar XdmfSidecarBuilder::finish() {
+  Impl& m = *impl_;
+  VERIFY(!m.finished, "finish() twice");
+  m.finished = true;
+  hdf5_guard(m.companion_tmp.path, "cannot close the XDMF companion", [&] {
+    m.out.close();
+    return 0;
+  });
+  TemporaryGuard xdmf_tmp{make_temporary(m.xdmf)};
+  write_text(xdmf_tmp.path, xdmf_text(m.s, m.companion.filename().string()), m.xdmf_path);
+  commit(m.companion_tmp.path, m.companion);
+  m.companion_tmp.path.clear();
+  commit(xdmf_tmp.path, m.xdmf);
   xdmf_tmp.path.clear();
 
   XdmfSidecar out;
-  out.xdmf_path = xdmf_path;
-  out.companion_path = xdmf_path + ".h5";
-  out.frames = long(layout.time.size());
-  for (hsize_t n : layout.present) out.snapshots += n > 0;
-  out.bytes = fs::file_size(xdmf, ec) + fs::file_size(companion, ec);
+  out.xdmf_path = m.xdmf_path;
+  out.companion_path = m.xdmf_path + ".h5";
+  out.frames = long(m.s.time.size());
+  for (hsize_t n : m.s.present) out.snapshots += n > 0;
+  std::error_code ec;
+  out.bytes = fs::file_size(m.xdmf, ec) + fs::file_size(m.companion, ec);
   return out;
+}
+
+XdmfSidecar write_xdmf_sidecar(const std::string& h5_path, const std::string& xdmf_path) {
+  const H5::H5File session = open_session(h5_path);
+  const SessionLayout s = read_layout(session, h5_path);
+  SidecarLayout layout;
+  layout.nx = s.nx, layout.ny = s.ny, layout.nz = s.nz, layout.h = s.h, layout.hy = s.hy;
+  std::copy(s.origin, s.origin + 3, layout.origin);
+  layout.solid = !s.solid_dims.empty();
+  layout.particle_rows = s.particles ? int64_t(s.id_dims[1]) : 0;
+  XdmfSidecarBuilder builder(h5_path, layout, xdmf_path);
+
+  H5::DataSet velocity_ds, stress_ds;
+  hdf5_read_guard(h5_path, "reading /frames", [&] {
+    velocity_ds = session.openDataSet("/frames/velocity");
+    stress_ds = session.openDataSet("/frames/stress");
+    return 0;
+  });
+  const hsize_t frames = s.time.size(), block = std::max<hsize_t>(1, kReadBlockBytes / (s.cells() * 9 * sizeof(float)));
+  std::vector<float> velocity, stress;
+  for (hsize_t first = 0; first < frames; first += block) {
+    const hsize_t n = std::min(block, frames - first);
+    hdf5_read_guard(h5_path, fmt::format("reading frames {} to {}", first, first + n - 1), [&] {
+      read_frames(velocity_ds, s, first, n, 3, velocity);
+      read_frames(stress_ds, s, first, n, 6, stress);
+      return 0;
+    });
+    for (hsize_t k = first; k < first + n; ++k)
+      builder.add_frame(s.time[k], std::span<const float>(velocity).subspan((k - first) * s.cells() * 3, s.cells() * 3),
+                        std::span<const float>(stress).subspan((k - first) * s.cells() * 6, s.cells() * 6));
+  }
+  for (size_t k = 0; k < s.snapshot_time.size(); ++k) builder.add_snapshot(s.snapshot_time[k], int64_t(s.present[k]));
+  return builder.finish();
 }
 
 }  // namespace granflow

@@ -23,9 +23,13 @@
 //
 // Both files are written atomically: a temporary file in the target directory,
 // fsync, rename (the companion first, so an XDMF file never names a partial one).
+// write_xdmf_sidecar() makes them from a finished session; XdmfSidecarBuilder
+// the same files frame by frame while the session is written.
 #pragma once
 
 #include <cstdint>
+#include <memory>
+#include <span>
 #include <string>
 
 namespace granflow {
@@ -41,6 +45,42 @@ struct XdmfSidecar {
 
 /// The default sidecar of a session: SESSION.h5 -> SESSION.xdmf (same directory).
 std::string default_xdmf_path(const std::string& h5_path);
+
+/// What a sidecar needs of a session before its first frame.
+struct SidecarLayout {
+  int nx = 0, ny = 0, nz = 0;    ///< cells
+  double h = 0, hy = 0;          ///< spacing in x and z, in y, d
+  double origin[3] = {0, 0, 0};  ///< x, y, z, d
+  bool solid = true;             ///< the session has /frames/solid (files before it was added do not)
+  int64_t particle_rows = 0;     ///< rows per particle snapshot (Nmax); 0: no /particles
+};
+
+/// Builds the sidecar of the session at `h5_path` frame by frame, from the
+/// frames' velocity and stress as the session holds them (float32), so that a
+/// session being written needs nothing read back at its end (SessionWriterThread
+/// builds it beside the writes). The files are write_xdmf_sidecar()'s.
+/// Add frame k only once the session holds it. Throws as write_xdmf_sidecar().
+class XdmfSidecarBuilder {
+ public:
+  /// Creates the companion's temporary; `xdmf_path` empty: default_xdmf_path.
+  XdmfSidecarBuilder(const std::string& h5_path, const SidecarLayout& layout, const std::string& xdmf_path = "");
+  /// An unfinished sidecar leaves nothing behind (its temporaries are removed).
+  ~XdmfSidecarBuilder();
+  XdmfSidecarBuilder(const XdmfSidecarBuilder&) = delete;
+  XdmfSidecarBuilder& operator=(const XdmfSidecarBuilder&) = delete;
+
+  /// The session's next frame, at `time` (tau): 3 and 6 values per cell.
+  void add_frame(double time, std::span<const float> velocity, std::span<const float> stress);
+  /// The session's next particle snapshot, at `time` (tau), with `present` rows.
+  void add_snapshot(double time, int64_t present);
+  long frames() const;  ///< frames added
+  /// Writes the XDMF text and puts both files in place (temporary, fsync, rename).
+  XdmfSidecar finish();
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
 
 /// Reads the session `h5_path` (layout docs/session.md, format_version 1 or 2)
 /// and writes its sidecar to `xdmf_path` (default_xdmf_path if empty) and the

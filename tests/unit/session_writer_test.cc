@@ -13,11 +13,14 @@
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <string>
 #include <vector>
 
 #include "io/session_writer.hh"
 #include "io/session_writer_thread.hh"
+#include "io/xdmf_sidecar.hh"
 #include "model/errors.hh"
 #include "support/h5_read.hh"
 #include "support/temp_dir.hh"
@@ -580,6 +583,43 @@ TEST(SessionWriterThread, AnHdf5FailureIsAQuietOutputErrorNamingTheCause) {
   ASSERT_EQ(waitpid(pid, &status, 0), pid);
   ASSERT_TRUE(WIFEXITED(status)) << "the child died of signal " << WTERMSIG(status);
   EXPECT_EQ(WEXITSTATUS(status), 0) << "1: no OutputError, 2: wrong message, 3: HDF5 printed, 4: setup";
+}
+
+
+TEST(SessionWriterThread, BuildsTheSidecarAFinishedSessionWouldGet) {
+  // The sidecar built beside the writes (nothing read back) against the one
+  // write_xdmf_sidecar() makes from a copy of the finished session: the same
+  // XDMF text and the same companion values.
+  test::TempDir tmp;
+  const Grid g = small_grid();
+  const ParticleRecording r = recording(5);
+  std::filesystem::create_directories(tmp.file("live")), std::filesystem::create_directories(tmp.file("copy"));
+  const std::string live = tmp.file("live/s.h5"), copy = tmp.file("copy/s.h5");
+  SidecarLayout layout;
+  layout.nx = g.nx, layout.ny = g.ny, layout.nz = g.nz, layout.h = g.h, layout.hy = g.hy;
+  layout.particle_rows = r.max_particles;
+  SessionWriterThread w(std::make_unique<SessionWriter>(live, g, "scene", &r), layout);
+  write_coupled_session(w, g, 25);
+  w.close();
+  const XdmfSidecar built = w.finish_sidecar();
+  EXPECT_THROW(w.finish_sidecar(), std::logic_error);
+  EXPECT_EQ(built.frames, 25);
+  EXPECT_EQ(built.snapshots, 2);
+  std::filesystem::copy_file(live, copy);
+  const XdmfSidecar offline = write_xdmf_sidecar(copy);
+  const auto text = [](const std::string& path) {
+    std::ifstream f(path);
+    return std::string(std::istreambuf_iterator<char>(f), {});
+  };
+  EXPECT_EQ(text(built.xdmf_path), text(offline.xdmf_path));
+  H5::H5File a(built.companion_path, H5F_ACC_RDONLY), b(offline.companion_path, H5F_ACC_RDONLY);
+  for (const std::string name : {"/frame_0/speed", "/frame_24/pressure", "/frame_13/velocity", "/frame_7/stress",
+                                 "/frame_24/phi", "/frame_3/solid", "/snapshot_1/position", "/snapshot_0/id"}) {
+    SCOPED_TRACE(name);
+    const std::vector<double> x = test::read_all(a.openDataSet(name)), y = test::read_all(b.openDataSet(name));
+    ASSERT_GT(x.size(), 0u);
+    EXPECT_EQ(x, y);
+  }
 }
 
 }  // namespace
