@@ -54,6 +54,14 @@ std::string cell(const Metric& m, const char* fmtspec = "{:.4f}") {
   return std::isfinite(m.value) ? fmt::format(fmt::runtime(fmtspec), m.value) : std::string("-");
 }
 
+/// Writes `text` to the file `path`; OutputError naming `what` if it cannot.
+void write_output(const std::string& path, const std::string& text, const char* what) {
+  std::ofstream f(path);
+  f << text;
+  f.close();
+  if (!f) throw OutputError(fmt::format("{}: cannot write {}", path, what));
+}
+
 std::string table_row(const std::string& label, int frames, const FieldMetrics& m) {
   return fmt::format("{:<12} {:>6} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9}   {}/{}/{}/{}\n", label, frames,
                      cell(m.velocity_material), cell(m.velocity_flowing), cell(m.phi), cell(m.stress),
@@ -261,17 +269,10 @@ int compare_command(const CompareOptions& o) {
     for (double t : steady_starts) starts += (starts.empty() ? "" : ", ") + json_number(t);
     j += fmt::format("  \"overall\": {{\"from\": {}, \"window_starts\": [{}], \"frames\": {}, \"metrics\": {}}}\n}}\n",
                      json_number(o.from), starts, steady_frames, json_metrics(overall));
-    std::ofstream f(o.json);
-    f << j;
-    f.close();
-    if (!f) throw OutputError(fmt::format("{}: cannot write the JSON", o.json));
+    write_output(o.json, j, "the JSON");
   }
-  if (!o.cells.empty()) {
-    std::ofstream f(o.cells);
-    f << cell_table(model_overall, reference_overall, dem.nx, dem.nz, dem.cell);
-    f.close();
-    if (!f) throw OutputError(fmt::format("{}: cannot write the cell table", o.cells));
-  }
+  if (!o.cells.empty())
+    write_output(o.cells, cell_table(model_overall, reference_overall, dem.nx, dem.nz, dem.cell), "the cell table");
   return 0;
 }
 

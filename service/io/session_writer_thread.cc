@@ -27,7 +27,6 @@ std::unique_ptr<XdmfSidecarBuilder> make_sidecar(const std::string& path, const 
 SessionWriterThread::SessionWriterThread(std::unique_ptr<SessionWriter> writer, std::optional<SidecarLayout> sidecar)
     : writer_(std::move(writer)),
       sidecar_(make_sidecar(writer_->path(), sidecar, sidecar_failure_)),
-      had_sidecar_(sidecar.has_value()),
       thread_([this] { loop(); }) {}
 
 SessionWriterThread::~SessionWriterThread() {
@@ -147,9 +146,9 @@ void SessionWriterThread::close() {
 }
 
 XdmfSidecar SessionWriterThread::finish_sidecar() {
-  if (!had_sidecar_ || thread_.joinable()) throw std::logic_error("finish_sidecar(): no sidecar, or before close()");
+  if (thread_.joinable()) throw std::logic_error("finish_sidecar() before close()");
   if (sidecar_failure_) std::rethrow_exception(sidecar_failure_);
-  if (!sidecar_) throw std::logic_error("finish_sidecar() twice");
+  if (!sidecar_) throw std::logic_error("finish_sidecar(): no sidecar (none asked for, or finished already)");
   const std::unique_ptr<XdmfSidecarBuilder> sidecar = std::move(sidecar_);
   return sidecar->finish();
 }

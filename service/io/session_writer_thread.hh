@@ -88,7 +88,6 @@ class SessionWriterThread {
   std::unique_ptr<SessionWriter> writer_;  ///< used by the writer thread only until it is joined
   std::exception_ptr sidecar_failure_;           ///< likewise: why the sidecar was dropped (before sidecar_: its initializer sets it)
   std::unique_ptr<XdmfSidecarBuilder> sidecar_;  ///< likewise; null: none, or dropped after its failure
-  bool had_sidecar_ = false;                     ///< a sidecar was asked for
   std::vector<float> sidecar_velocity_, sidecar_stress_;  ///< writer thread: a frame's fields as the session holds them
   long frames_queued_ = 0, snapshots_queued_ = 0;
   bool closed_ = false;

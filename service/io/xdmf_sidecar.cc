@@ -56,12 +56,11 @@ struct SessionLayout {
   double h = 0, hy = 0;          ///< spacing in x and z, in y, d
   double origin[3] = {0, 0, 0};  ///< x, y, z, d
   std::vector<double> time;      ///< frame times, tau (the complete frames)
-  std::vector<hsize_t> phi_dims, velocity_dims, stress_dims, surface_dims;  ///< source extents
-  std::vector<hsize_t> solid_dims;  ///< source extent of /frames/solid; empty in files written before it
-  bool particles = false;
+  bool solid = false;            ///< has /frames/solid (files written before it was added do not)
+  bool particles = false;        ///< has /particles
+  hsize_t rows = 0;              ///< particle rows per snapshot (Nmax)
   std::vector<double> snapshot_time;   ///< tau, complete snapshots
   std::vector<hsize_t> present;        ///< particles present (rows 0 .. n-1) per snapshot
-  std::vector<hsize_t> position_dims, id_dims, diameter_dims;  ///< source extents
   hsize_t cells() const { return hsize_t(nx) * ny * nz; }
 };
 
@@ -121,13 +120,13 @@ SessionLayout read_layout(const H5::H5File& file, const std::string& path) {
       if (!ok)
         throw DataError(fmt::format("{}: {} has shape [{}], expected [>= {}][{}]", path, name, fmt::join(dims, "]["),
                                     want[0], fmt::join(want.begin() + 1, want.end(), "][")));
-      return dims;
     };
-    s.phi_dims = field("/frames/phi", 0);
-    s.velocity_dims = field("/frames/velocity", 3);
-    s.stress_dims = field("/frames/stress", 6);
-    s.surface_dims = field("/frames/surface", 0);
-    if (file.nameExists("/frames/solid")) s.solid_dims = field("/frames/solid", 0);
+    field("/frames/phi", 0);
+    field("/frames/velocity", 3);
+    field("/frames/stress", 6);
+    field("/frames/surface", 0);
+    s.solid = file.nameExists("/frames/solid");
+    if (s.solid) field("/frames/solid", 0);
     return 0;
   });
   if (s.time.empty()) throw DataError(fmt::format("{}: the session has no frames", path));
@@ -139,16 +138,15 @@ SessionLayout read_layout(const H5::H5File& file, const std::string& path) {
       const hsize_t snapshots = s.snapshot_time.size();
       H5::DataSet position = file.openDataSet("/particles/all/position/value");
       H5::DataSet id = file.openDataSet("/particles/all/id/value");
-      s.position_dims = dims_of(position);
-      s.id_dims = dims_of(id);
-      s.diameter_dims = dims_of(file.openDataSet("/particles/all/diameter/value"));
-      if (s.position_dims.size() != 3 || s.position_dims[2] != 3 || s.id_dims.size() != 2 ||
-          s.diameter_dims.size() != 2 || s.position_dims[0] < snapshots || s.id_dims[0] < snapshots ||
-          s.diameter_dims[0] < snapshots || s.id_dims[1] != s.position_dims[1] || s.diameter_dims[1] != s.id_dims[1])
+      const std::vector<hsize_t> position_dims = dims_of(position), id_dims = dims_of(id),
+                                 diameter_dims = dims_of(file.openDataSet("/particles/all/diameter/value"));
+      if (position_dims.size() != 3 || position_dims[2] != 3 || id_dims.size() != 2 || diameter_dims.size() != 2 ||
+          position_dims[0] < snapshots || id_dims[0] < snapshots || diameter_dims[0] < snapshots ||
+          id_dims[1] != position_dims[1] || diameter_dims[1] != id_dims[1])
         throw DataError(fmt::format("{}: /particles/all value datasets do not match {} snapshots of the same rows",
                                     path, snapshots));
       // Present particles fill rows 0 .. n-1 of each snapshot (id -1 after them).
-      const hsize_t rows = s.id_dims[1];
+      const hsize_t rows = s.rows = id_dims[1];
       std::vector<int64_t> ids(rows);
       H5::DataSpace file_space = id.getSpace();
       const H5::DataSpace mem(1, &rows);
@@ -317,7 +315,7 @@ std::string xdmf_text(const SessionLayout& s, const std::string& companion_name)
     attribute("pressure", "Scalar", cells);
     attribute("stress", "Tensor6", cells + " 6");
     attribute("surface", "Scalar", cells);
-    if (!s.solid_dims.empty()) attribute("solid", "Scalar", cells);
+    if (s.solid) attribute("solid", "Scalar", cells);
     x += "</Grid>\n";
   }
   x += "</Grid>\n";
@@ -378,7 +376,6 @@ struct XdmfSidecarBuilder::Impl {
   fs::path xdmf, companion;        ///< absolute
   std::string session_name;        ///< the session relative to the companion's directory
   SessionLayout s;                 ///< the grid, and the frames and snapshots added so far
-  hsize_t rows = 0;                ///< particle rows per snapshot (0: no particles)
   TemporaryGuard companion_tmp;    ///< the companion being written
   H5::H5File out;
   std::vector<float> speed, pressure;
@@ -405,9 +402,9 @@ XdmfSidecarBuilder::XdmfSidecarBuilder(const std::string& h5_path, const Sidecar
   SessionLayout& s = m.s;
   s.nx = layout.nx, s.ny = layout.ny, s.nz = layout.nz, s.h = layout.h, s.hy = layout.hy;
   std::copy(layout.origin, layout.origin + 3, s.origin);
-  if (layout.solid) s.solid_dims = {1};  // only its presence is read below
+  s.solid = layout.solid;
   s.particles = layout.particle_rows > 0;
-  m.rows = hsize_t(std::max<int64_t>(0, layout.particle_rows));
+  s.rows = hsize_t(std::max<int64_t>(0, layout.particle_rows));
   m.speed.resize(s.cells()), m.pressure.resize(s.cells());
 
   install_hdf5_error_handler();
@@ -425,11 +422,11 @@ XdmfSidecarBuilder::XdmfSidecarBuilder(const std::string& h5_path, const Sidecar
   });
   if (s.particles) hdf5_guard(path, "writing the vertex numbers of the XDMF companion", [&] {
     // Vertex numbers 0 .. Nmax-1: each snapshot's Polyvertex connectivity is its first n.
-    std::vector<int64_t> numbers(m.rows);
-    for (hsize_t i = 0; i < m.rows; ++i) numbers[i] = int64_t(i);
-    H5::DataSpace space(1, &m.rows);
+    std::vector<int64_t> numbers(s.rows);
+    for (hsize_t i = 0; i < s.rows; ++i) numbers[i] = int64_t(i);
+    H5::DataSpace space(1, &s.rows);
     H5::DSetCreatPropList props;
-    const hsize_t chunk = std::max<hsize_t>(1, std::min<hsize_t>(m.rows, 1 << 16));
+    const hsize_t chunk = std::max<hsize_t>(1, std::min<hsize_t>(s.rows, 1 << 16));
     props.setChunk(1, &chunk);
     props.setDeflate(kDeflateLevel);
     m.out.createDataSet("/vertex_numbers", H5::PredType::STD_I64LE, space, props)
@@ -462,7 +459,7 @@ void XdmfSidecarBuilder::add_frame(double time, std::span<const float> velocity,
                    &nan);
     create_virtual(g, "surface", H5::PredType::IEEE_F32LE, scalar, m.session_name, "/frames/surface", scalar_source,
                    {whole}, &nan);
-    if (!s.solid_dims.empty())
+    if (s.solid)
       create_virtual(g, "solid", H5::PredType::IEEE_F32LE, scalar, m.session_name, "/frames/solid", scalar_source,
                      {whole}, &nan);
     const VirtualMapping vectors{{{0, 0, 0, 0}, {nz, ny, nx, 3}}, {{k, 0, 0, 0, 0}, {1, nz, ny, nx, 3}}};
@@ -484,8 +481,8 @@ void XdmfSidecarBuilder::add_snapshot(double time, int64_t present) {
   Impl& m = *impl_;
   SessionLayout& s = m.s;
   VERIFY(!m.finished, "add_snapshot() on a finished sidecar");
-  VERIFY(s.particles && present >= 0 && hsize_t(present) <= m.rows, "a snapshot of a session without those particles");
-  const hsize_t k = s.snapshot_time.size(), n = hsize_t(present), rows = m.rows;
+  VERIFY(s.particles && present >= 0 && hsize_t(present) <= s.rows, "a snapshot of a session without those particles");
+  const hsize_t k = s.snapshot_time.size(), n = hsize_t(present), rows = s.rows;
   if (n > 0) hdf5_guard(m.companion_tmp.path, "writing the particle snapshots of the XDMF companion", [&] {
     const float nan = std::numeric_limits<float>::quiet_NaN();
     const int64_t no_id = -1;
@@ -538,8 +535,8 @@ XdmfSidecar write_xdmf_sidecar(const std::string& h5_path, const std::string& xd
   SidecarLayout layout;
   layout.nx = s.nx, layout.ny = s.ny, layout.nz = s.nz, layout.h = s.h, layout.hy = s.hy;
   std::copy(s.origin, s.origin + 3, layout.origin);
-  layout.solid = !s.solid_dims.empty();
-  layout.particle_rows = s.particles ? int64_t(s.id_dims[1]) : 0;
+  layout.solid = s.solid;
+  layout.particle_rows = s.particles ? int64_t(s.rows) : 0;
   XdmfSidecarBuilder builder(h5_path, layout, xdmf_path);
 
   H5::DataSet velocity_ds, stress_ds;

@@ -1,8 +1,8 @@
 #include "model/coupled_model.hh"
 
 #include <algorithm>
-#include <limits>
 #include <cmath>
+#include <limits>
 
 #include "model/discrete/cell_strain.hh"
 #include "model/discrete/coarse_graining.hh"
