@@ -3,10 +3,12 @@
 // particles with a rough top layer, at h = 2.5 / 3, where a cell of 0.83 x 8
 // x 0.83 d holds ~6 particle centres. With the deposit coarse-grained over
 // 1 d (discrete.phi_smoothing, the default) for the density, the yield and
-// the surface nudge, it reaches the default tolerance (measured 13,406
-// steps, 6 s); with the raw deposit it stalled at residual 0.68 (cells below
-// phi_sep from the counting noise), and with the nudge on the raw deposit at
-// 1.5e-3 (docs/calibration.md, "The start on fine grids").
+// the surface nudge, it reaches the default tolerance (measured 1,018 steps,
+// 0.7 s, with the damping adapted to the remaining motion; 13,463 steps with
+// the fixed damping of the fill's slowest mode before it); with the raw
+// deposit it stalled at residual 0.68 (cells below phi_sep from the counting
+// noise), and with the nudge on the raw deposit at 1.5e-3 (docs/calibration.md,
+// "The start on fine grids").
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -21,7 +23,7 @@ namespace {
 TEST(FineGridStart, TheDemPileReachesTheInitialEquilibriumAtHOfPoint833) {
   Scene s = load_scene(GRANFLOW_SOURCE_DIR "/config/silo_w40.toml");
   s.grid.h = 2.5 / 3;
-  s.numerics.relax_max_steps = 40000;  // three times what it takes
+  s.numerics.relax_max_steps = 3000;  // three times what it takes
   CoupledModel model(s, initial_packing(s, ""));  // the scene's packing file
   ASSERT_EQ(model.continuum().grid().nx, 48);
   EquilibriumReport report;

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "model/continuum/dilatancy.hh"
+#include "model/continuum/equilibrium_damping.hh"
 #include "model/continuum/discrete_operators.hh"
 #include "model/errors.hh"
 #include "model/verify.hh"
@@ -689,13 +690,7 @@ EquilibriumReport ContinuumSolver::relax_to_equilibrium() {
   state_.push_speed = 0.0;
   dilatancy_ = false;
   update_time_step(false);  // the pseudo-time of the relaxation always takes the safe step
-  // Damping of the slowest mode (vertical P mode of the fill, or lateral shear
-  // across the width), about critical: velocity *= 1 - 2 omega_min dt per step.
-  const double rho = kSolidDensity * scene_.material.phi;
-  const double c_s = std::sqrt(moduli_.shear / rho);
-  const double omega_min = std::min(M_PI * wave_speed_ / (2.0 * scene_.material.fill_height),
-                                    M_PI * c_s / grid_.width());
-  const double damping = std::clamp(2.0 * omega_min * state_.dt, 1e-4, 0.5);
+  EquilibriumDamping damping;  // adapted to the remaining motion (equilibrium_damping.hh)
   EquilibriumReport report;
   for (report.steps = 0; report.steps < scene_.numerics.relax_max_steps; ++report.steps) {
     update_velocity(true);
@@ -704,8 +699,10 @@ EquilibriumReport ContinuumSolver::relax_to_equilibrium() {
       report.converged = true;
       break;
     }
-    for (double& u : state_.velocity) u *= 1.0 - damping;
+    damping.update(state_.force, state_.node_mass, state_.dt);
+    for (double& u : state_.velocity) u *= 1.0 - damping.damping();
     apply_constraints();
+    damping.remember(state_.velocity, state_.force);
     update_stress(true);
     check_solution();
   }
