@@ -17,6 +17,7 @@
 #include "cli/progress.hh"
 #include "cli/summary_json.hh"
 #include "run/threads_option.hh"
+#include "io/live_sidecar.hh"
 #include "io/scene_file.hh"
 #include "io/session_writer.hh"
 #include "io/session_writer_thread.hh"
@@ -131,12 +132,10 @@ void run_model(const RunOptions& o, const Scene& scene, RunSummary& summary, std
     }
     // Written on a thread of its own, with its ParaView sidecar: the frames'
     // compression and the sidecar's datasets overlap with the stepping.
-    SidecarLayout sidecar;
-    sidecar.nx = g.nx, sidecar.ny = g.ny, sidecar.nz = g.nz, sidecar.h = g.h, sidecar.hy = g.hy;
-    sidecar.particle_rows = model->coupled() ? recording.max_particles : 0;
+    const ParticleRecording* particles = model->coupled() ? &recording : nullptr;
     writer = std::make_unique<SessionWriterThread>(
-        std::make_unique<SessionWriter>(o.out, g, scene_to_toml(scene), model->coupled() ? &recording : nullptr),
-        sidecar);
+        std::make_unique<SessionWriter>(o.out, g, scene_to_toml(scene), particles),
+        session_sidecar_layout(g, particles));
     logger("io")->info("recording to {} every {:g} tau{}", o.out, o.frame_every,
                        snapshot_every > 0 ? fmt::format(", particles every {:g} tau", snapshot_every) : "");
     record_frame(*writer, *model);

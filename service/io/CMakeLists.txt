@@ -13,6 +13,7 @@ add_library(granflow_io STATIC
   session_writer_thread.cc
   session_reader.cc
   xdmf_sidecar.cc
+  live_sidecar.cc
   checkpoint_file.cc
   write_journal.cc
   dem_reference.cc

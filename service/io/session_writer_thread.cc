@@ -10,23 +10,9 @@
 
 namespace granflow {
 
-namespace {
-/// The sidecar builder of the session at `path`, or null with the reason in `failure`.
-std::unique_ptr<XdmfSidecarBuilder> make_sidecar(const std::string& path, const std::optional<SidecarLayout>& layout,
-                                                 std::exception_ptr& failure) {
-  if (!layout) return nullptr;
-  try {
-    return std::make_unique<XdmfSidecarBuilder>(path, *layout);
-  } catch (...) {
-    failure = std::current_exception();
-    return nullptr;
-  }
-}
-}  // namespace
-
 SessionWriterThread::SessionWriterThread(std::unique_ptr<SessionWriter> writer, std::optional<SidecarLayout> sidecar)
     : writer_(std::move(writer)),
-      sidecar_(make_sidecar(writer_->path(), sidecar, sidecar_failure_)),
+      sidecar_(sidecar ? std::make_unique<LiveSidecar>(writer_->path(), *sidecar) : nullptr),
       thread_([this] { loop(); }) {}
 
 SessionWriterThread::~SessionWriterThread() {
@@ -101,21 +87,8 @@ void SessionWriterThread::loop() {
 
 void SessionWriterThread::add_to_sidecar(const Item& item) {
   if (!sidecar_) return;
-  try {
-    if (const auto* f = std::get_if<OwnedFrame>(&item)) {
-      // The values the session holds (float32), so the derived speed and
-      // pressure are those a sidecar made from the file would compute.
-      sidecar_velocity_.assign(f->velocity.begin(), f->velocity.end());
-      sidecar_stress_.assign(f->stress.begin(), f->stress.end());
-      sidecar_->add_frame(f->time, sidecar_velocity_, sidecar_stress_);
-    } else {
-      const Snapshot& s = std::get<Snapshot>(item);
-      sidecar_->add_snapshot(s.time, int64_t(s.particles.size()));
-    }
-  } catch (...) {
-    sidecar_failure_ = std::current_exception();
-    sidecar_.reset();  // its temporaries go; the session goes on
-  }
+  if (const auto* f = std::get_if<OwnedFrame>(&item)) sidecar_->add_frame(f->view());
+  else if (const auto* s = std::get_if<Snapshot>(&item)) sidecar_->add_snapshot(s->time, s->particles);
 }
 
 void SessionWriterThread::stop_and_join() {
@@ -147,9 +120,8 @@ void SessionWriterThread::close() {
 
 XdmfSidecar SessionWriterThread::finish_sidecar() {
   if (thread_.joinable()) throw std::logic_error("finish_sidecar() before close()");
-  if (sidecar_failure_) std::rethrow_exception(sidecar_failure_);
   if (!sidecar_) throw std::logic_error("finish_sidecar(): no sidecar (none asked for, or finished already)");
-  const std::unique_ptr<XdmfSidecarBuilder> sidecar = std::move(sidecar_);
+  const std::unique_ptr<LiveSidecar> sidecar = std::move(sidecar_);
   return sidecar->finish();
 }
 

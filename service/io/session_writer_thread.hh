@@ -23,11 +23,10 @@
 #include <string>
 #include <thread>
 #include <variant>
-#include <vector>
 
+#include "io/live_sidecar.hh"
 #include "io/owned_frame.hh"
 #include "io/session_writer.hh"
-#include "io/xdmf_sidecar.hh"
 
 namespace granflow {
 
@@ -40,7 +39,7 @@ class SessionWriterThread {
   /// Takes over `writer` (already created: a file that cannot be made fails
   /// in the caller's thread) and starts the writer thread. With a `sidecar`
   /// layout, the session's XDMF sidecar (default path) is built too: the thread
-  /// adds every frame and snapshot it has written (xdmf_sidecar.hh), so nothing
+  /// adds every frame and snapshot it has written (live_sidecar.hh), so nothing
   /// is read back at the end; a sidecar that cannot be made is reported by
   /// finish_sidecar(), the session is written all the same.
   explicit SessionWriterThread(std::unique_ptr<SessionWriter> writer,
@@ -86,9 +85,7 @@ class SessionWriterThread {
   void rethrow_failure();          ///< caller's thread: a failed write's exception (every call after it)
 
   std::unique_ptr<SessionWriter> writer_;  ///< used by the writer thread only until it is joined
-  std::exception_ptr sidecar_failure_;           ///< likewise: why the sidecar was dropped (before sidecar_: its initializer sets it)
-  std::unique_ptr<XdmfSidecarBuilder> sidecar_;  ///< likewise; null: none, or dropped after its failure
-  std::vector<float> sidecar_velocity_, sidecar_stress_;  ///< writer thread: a frame's fields as the session holds them
+  std::unique_ptr<LiveSidecar> sidecar_;   ///< likewise; null: none asked for, or finished
   long frames_queued_ = 0, snapshots_queued_ = 0;
   bool closed_ = false;
 

@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "io/live_sidecar.hh"
 #include "io/session_writer.hh"
 #include "io/session_writer_thread.hh"
 #include "io/xdmf_sidecar.hh"
@@ -620,6 +621,36 @@ TEST(SessionWriterThread, BuildsTheSidecarAFinishedSessionWouldGet) {
     ASSERT_GT(x.size(), 0u);
     EXPECT_EQ(x, y);
   }
+}
+
+TEST(LiveSidecar, AFailureDropsTheSidecarAndFinishRethrowsIt) {
+  // A frame the builder refuses (fields of the wrong size here) drops the
+  // sidecar there and then: its temporary companion is removed, the frames
+  // after go nowhere, finish() rethrows that first failure and puts nothing in
+  // place. A sidecar that cannot even be started is no exception until finish().
+  test::TempDir tmp;
+  const Grid g = small_grid();
+  LiveSidecar sidecar(tmp.file("s.h5"), session_sidecar_layout(g, nullptr));
+  EXPECT_FALSE(std::filesystem::is_empty(tmp.path())) << "no temporary companion while the sidecar is built";
+  const Fields x = make_fields(g, 0);
+  const FrameView frame{.time = 0, .phi = x.phi, .velocity = x.velocity, .stress = x.stress, .surface = x.surface};
+  sidecar.add_frame(frame);
+  FrameView refused = frame;
+  refused.velocity = refused.velocity.first(3);
+  sidecar.add_frame(refused);
+  EXPECT_TRUE(std::filesystem::is_empty(tmp.path())) << "the dropped sidecar left its temporaries";
+  sidecar.add_frame(frame);
+  try {
+    sidecar.finish();
+    ADD_FAILURE() << "finish() of a dropped sidecar returned";
+  } catch (const std::logic_error& e) {
+    EXPECT_NE(std::string(e.what()).find("frame fields of the wrong size"), std::string::npos) << e.what();
+  }
+  EXPECT_TRUE(std::filesystem::is_empty(tmp.path()));
+  EXPECT_THROW(sidecar.finish(), std::logic_error);  // once
+
+  LiveSidecar nowhere(tmp.file("no-such-dir/s.h5"), session_sidecar_layout(g, nullptr));
+  EXPECT_THROW(nowhere.finish(), OutputError);
 }
 
 }  // namespace
