@@ -15,7 +15,6 @@
 #include "run/logging.hh"
 #include "dds/field_frame_builder.hh"
 #include "io/scene_file.hh"
-#include "io/xdmf_sidecar.hh"
 #include "model/errors.hh"
 
 namespace fdds = eprosima::fastdds::dds;
@@ -122,12 +121,7 @@ void Daemon::start_recording() {
                     .hz = options_.record_hz.value_or(options_.fields_hz),
                     .particles_every = options_.record_particles_every,
                     .max_mb = options_.record_max_mb,
-                    .max_seconds = options_.record_max_seconds,
-                    .on_file_closed = [](const std::string& path) {  // the closed part's ParaView sidecar
-                      const XdmfSidecar s = write_xdmf_sidecar(path);
-                      logger("io")->info("XDMF sidecar {} ({} frames, {} particle snapshots, {:.3g} MB)",
-                                         s.xdmf_path, s.frames, s.snapshots, double(s.bytes) / 1e6);
-                    }};
+                    .max_seconds = options_.record_max_seconds};
   std::optional<ParticleRecording> particles;
   if (model_->coupled()) {
     particles.emplace();

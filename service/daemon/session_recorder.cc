@@ -203,6 +203,7 @@ void SessionRecorder::fail(const std::string& cause) {
   // reaches it (no flush, no close that could overwrite metadata on disk).
   if (writer_) writer_->abandon();
   writer_.reset();
+  sidecar_.reset();  // a failed part gets no sidecar (its temporaries go)
 }
 
 bool SessionRecorder::ensure_open() {
@@ -221,7 +222,9 @@ bool SessionRecorder::ensure_open() {
     RecordingInfo info = info_;
     info.part = part_;
     info.previous = part_ == 0 ? "" : file_name(recording_part_path(options_.path, part_ - 1));
-    writer_ = std::make_unique<SessionWriter>(path, grid_, scene_toml_, particles_ ? &*particles_ : nullptr, &info);
+    const ParticleRecording* particles = particles_ ? &*particles_ : nullptr;
+    writer_ = std::make_unique<SessionWriter>(path, grid_, scene_toml_, particles, &info);
+    sidecar_ = std::make_unique<LiveSidecar>(path, session_sidecar_layout(grid_, particles));
     part_pending_ = false;
     part_started_ = Clock::now();
     {
@@ -252,13 +255,18 @@ void SessionRecorder::close_part() {
   }
   writer_.reset();
   logger("io")->info("closed {}: {} frames, {} snapshots", path, frames, snapshots);
-  // on_file_closed: the part at `path` is complete and closed (XDMF sidecar point).
-  if (options_.on_file_closed) {
-    try {
-      options_.on_file_closed(path);
-    } catch (const std::exception& e) {
-      logger("io")->error("after closing {}: {}", path, e.what());
-    }
+  finish_sidecar(path, frames);
+}
+
+void SessionRecorder::finish_sidecar(const std::string& path, long frames) {
+  const std::unique_ptr<LiveSidecar> sidecar = std::move(sidecar_);
+  if (!sidecar || frames == 0) return;  // a part without frames has no sidecar (nothing to show)
+  try {
+    const XdmfSidecar s = sidecar->finish();
+    logger("io")->info("XDMF sidecar {} ({} frames, {} particle snapshots, {:.3g} MB)", s.xdmf_path, s.frames,
+                       s.snapshots, double(s.bytes) / 1e6);
+  } catch (const std::exception& e) {  // the part itself is closed and complete
+    logger("io")->error("XDMF sidecar of {} not written (the recording goes on): {}", path, e.what());
   }
 }
 
@@ -278,7 +286,9 @@ void SessionRecorder::write_frame(const FrameItem& f) {
   }
   if (!ensure_open()) return;
   const auto start = Clock::now();
-  writer_->append(f.frame.view(), f.wall);
+  const FrameView frame = f.frame.view();
+  writer_->append(frame, f.wall);
+  sidecar_->add_frame(frame);
   write_seconds_ += std::chrono::duration<double>(Clock::now() - start).count();
   unflushed_rows_ = false;  // append() flushed the rows written before it too
   const uint64_t n = ++frames_written_;
@@ -297,6 +307,7 @@ void SessionRecorder::write(Item& item) {
         } else if constexpr (std::is_same_v<T, SnapshotItem>) {
           if (!ensure_open()) return;
           writer_->append_particles(x.time, x.step, x.particles);
+          sidecar_->add_snapshot(x.time, x.particles);
           unflushed_rows_ = false;
         } else {
           if constexpr (std::is_same_v<T, StatusRecord>) last_status_ = x;
@@ -348,7 +359,8 @@ void SessionRecorder::loop() {
   }
   const uint64_t n = frames_written_;
   logger("io")->info("recording: {} frames written ({} dropped); the step loop spent {:.3g} ms per frame handing "
-                     "them over, the writer thread {:.3g} ms per frame writing and flushing",
+                     "them over, the writer thread {:.3g} ms per frame writing, flushing and adding to the XDMF "
+                     "sidecar",
                      n, frames_dropped_.load(), n > 0 ? 1e3 * loop_seconds_.load() / n : 0.0,
                      n > 0 ? 1e3 * write_seconds_ / n : 0.0);
   if (rows_dropped_ > 0 || frames_dropped_ > 0)

@@ -23,13 +23,19 @@
 // closed and the next part opened: run.h5, run-001.h5, run-002.h5, ...,
 // each a complete session file (scene, grid, the last state and status
 // again, then its own frames).
+//
+// XDMF sidecar: each part's (run.xdmf + run.xdmf.h5, run-001.xdmf, ...) is
+// built beside its writes (io/live_sidecar.hh): every frame and snapshot is
+// added once flushed, so closing a part only writes the XDMF text (nothing is
+// read back from the file while frames wait in the handoff). A sidecar failure
+// drops that part's sidecar, logged when the part closes; the recording goes
+// on. A part that failed, or was never closed (SIGKILL), gets none.
 #pragma once
 
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
 #include <deque>
-#include <functional>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -40,6 +46,7 @@
 
 #include "run/run_model.hh"
 #include "granflow.h"
+#include "io/live_sidecar.hh"
 #include "io/owned_frame.hh"
 #include "io/session_writer.hh"
 #include "model/grid.hh"
@@ -54,9 +61,6 @@ struct RecorderOptions {
   double particles_every = 0;   ///< tau of sim time between particle snapshots; 0 = none
   double max_mb = 0;            ///< roll over once a part's file passes this many MB (1e6 bytes); 0 = no limit
   double max_seconds = 0;       ///< roll over after this many wall seconds per part; 0 = no limit
-  /// Called in the writer thread after each part's file is closed (rollover
-  /// and the end), with its path: the place for a finished file's XDMF sidecar.
-  std::function<void(const std::string& path)> on_file_closed;
 };
 
 /// The file name of part `part` of a recording at `path`: part 0 is `path`,
@@ -129,6 +133,7 @@ class SessionRecorder {
   bool ensure_open();                       ///< false once failed
   void next_part();
   void close_part();
+  void finish_sidecar(const std::string& path, long frames);  ///< after the part at `path` closed
   void fail(const std::string& reason);
   bool failed() const;
 
@@ -161,13 +166,14 @@ class SessionRecorder {
 
   // writer-thread only
   std::unique_ptr<SessionWriter> writer_;
+  std::unique_ptr<LiveSidecar> sidecar_;  ///< the open part's XDMF sidecar (null: no part open, or failed)
   int part_ = 0;
   bool part_pending_ = true;     ///< the next write opens a part (the first, or the one after a rollover)
   Clock::time_point part_started_;
   std::optional<StatusRecord> last_status_;
   std::optional<StateRecord> last_state_;
   bool unflushed_rows_ = false;
-  double write_seconds_ = 0;     ///< wall seconds spent writing and flushing frames
+  double write_seconds_ = 0;     ///< wall seconds spent writing and flushing frames, and adding them to the sidecar
 
   std::thread thread_;  ///< last: started once the rest is constructed
 };

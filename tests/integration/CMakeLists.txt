@@ -52,6 +52,8 @@ foreach(suite commands timing recording systemd)
 endforeach()
 gtest_discover_tests(granflow_daemon_commands_tests DISCOVERY_MODE PRE_TEST
   PROPERTIES TIMEOUT 120 LABELS "integration;dds")
+# The recording's XDMF sidecars against write_xdmf_sidecar() on the closed parts.
+target_link_libraries(granflow_daemon_recording_tests PRIVATE granflow_io)
 gtest_discover_tests(granflow_daemon_recording_tests DISCOVERY_MODE PRE_TEST
   PROPERTIES TIMEOUT 120 LABELS "integration;dds")
 # systemd: the unit file (systemd-analyze), sd_notify and the watchdog (it times pings: serially), --restore-latest.

@@ -7,8 +7,9 @@
 // one reported flushed, and leave a file that opens after the documented
 // repair (h5clear -s --increment);
 // an unwritable path and a file-size limit stop the recording (reported in
-// Status, logged once) but not the daemon, and keep what was written. Real
-// processes in a private network namespace (deploy/netns-launch).
+// Status, logged once) but not the daemon, and keep what was written; each
+// part's XDMF sidecar, built while it was recorded, is the one its closed file
+// gives, and one that cannot be written is logged and costs nothing else. Real processes in a private network namespace (deploy/netns-launch).
 #include <signal.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -30,6 +31,7 @@
 #include "integration/daemon_client.hh"
 #include "support/dds_domains.hh"
 #include "io/write_journal.hh"
+#include "io/xdmf_sidecar.hh"
 #include "support/h5_read.hh"
 #include "support/process.hh"
 #include "support/temp_dir.hh"
@@ -80,6 +82,32 @@ void expect_complete_frames(const H5::H5File& f, size_t frames) {
         EXPECT_GT(*std::max_element(v.begin() + k * per_frame, v.begin() + (k + 1) * per_frame), 0.3) << "frame " << k;
     }
   }
+}
+
+/// Where two texts part: "line N: <a's line> | <b's line>" ("" if equal), so a
+/// failure names the place instead of printing both (they are large).
+std::string first_difference(const std::string& a, const std::string& b) {
+  if (a == b) return "";
+  const size_t at = size_t(std::mismatch(a.begin(), a.end(), b.begin(), b.end()).first - a.begin());
+  const size_t newline = at == 0 ? std::string::npos : a.rfind('\n', at - 1);
+  const size_t line_start = newline == std::string::npos ? 0 : newline + 1;  // the same in both
+  const auto line_of = [&](const std::string& t) { return t.substr(line_start, t.find('\n', line_start) - line_start); };
+  return fmt::format("line {}: {} | {}", std::count(a.begin(), a.begin() + at, '\n') + 1, line_of(a), line_of(b));
+}
+
+/// h5dump of `file` in directory `dir`, with each dataset's storage (-p: a
+/// virtual dataset's mappings, a chunked one's filters and size), named by its
+/// path relative to `dir` (so the same file elsewhere dumps the same text).
+std::string h5dump(const std::string& dir, const std::string& file) {
+  const auto r = granflow::test::run_process({"/usr/bin/h5dump", "-p", file}, dir);
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  return r.out;
+}
+
+/// No sidecar temporaries in `dir` (a companion being built is renamed into place or removed).
+void expect_no_sidecar_temporaries(const std::string& dir) {
+  for (const auto& entry : std::filesystem::directory_iterator(dir))
+    EXPECT_EQ(entry.path().filename().string().find(".tmp-"), std::string::npos) << entry.path();
 }
 
 /// The documented repair of a recording that was never closed (docs/session.md).
@@ -260,6 +288,88 @@ TEST(DaemonRecording, RolloverAndResetMakeNumberedPartsThatOpenAlone) {
     last_time = time.back();
   }
   EXPECT_TRUE(saw_reset);
+}
+
+TEST(DaemonRecording, EachPartsSidecarIsTheOneItsClosedFileGives) {
+  // The coupled silo recorded in parts of 1 s (closed by rollover, the last by
+  // the stop), with particle snapshots. Each part's XDMF sidecar, built beside
+  // the recording's writes, against write_xdmf_sidecar() on a copy of the
+  // closed part (same file name, in a directory of its own): the XDMF text byte
+  // for byte, the companion's h5dump (values and virtual mappings) the same.
+  const int domain = granflow::test::dds_domain::recording_sidecar;
+  TempDir dir;
+  auto daemon = start_daemon(domain, "silo", "config/tests/silo_small.toml",
+                             {"--set", "discrete.enabled=true", "--set", "container.depth=4", "--pace", "0.05",
+                              "--record", dir.file("run.h5"), "--record-hz", "20", "--status-hz", "10",
+                              "--record-particles-every", "0.5", "--record-max-seconds", "1"});
+  DaemonClient client(domain, "silo");
+  ASSERT_TRUE(client.wait_for_daemon()) << daemon->err();
+  const auto third_part = [](const granflow::Status& s) { return s.recording().find("run-002.h5") != std::string::npos; };
+  ASSERT_TRUE(client.wait_status(30, third_part)) << daemon->err();
+  daemon->signal(SIGTERM);
+  ASSERT_EQ(daemon->wait_for(20), 0) << daemon->err();
+
+  const std::string offline_dir = dir.file("offline");
+  std::filesystem::create_directories(offline_dir);
+  int parts = 0;
+  long snapshots = 0;
+  for (int k = 0;; ++k) {
+    const std::string name = k == 0 ? "run" : fmt::format("run-{:03d}", k);
+    if (!std::filesystem::exists(dir.file(name + ".h5"))) break;
+    SCOPED_TRACE(name);
+    ++parts;
+    const std::string copy = offline_dir + "/" + name + ".h5";
+    std::filesystem::copy_file(dir.file(name + ".h5"), copy);
+    const granflow::XdmfSidecar offline = granflow::write_xdmf_sidecar(copy);
+    const std::string text = granflow::test::read_text(dir.file(name + ".xdmf"));
+    EXPECT_EQ(first_difference(text, granflow::test::read_text(offline.xdmf_path)), "") << "the XDMF text";
+    // Every frame of the part is listed (the offline sidecar reads them all).
+    const H5::H5File part(dir.file(name + ".h5"), H5F_ACC_RDONLY);
+    const long frames = long(granflow::test::dims(part.openDataSet("/frames/time"))[0]);
+    EXPECT_EQ(long(count(text, "<Grid Name=\"frame ")), frames);
+    EXPECT_EQ(offline.frames, frames);
+    const std::string dumped = h5dump(dir.path(), name + ".xdmf.h5");
+    EXPECT_NE(dumped.find("VIRTUAL"), std::string::npos) << "the dump shows no virtual dataset's mappings";
+    EXPECT_EQ(first_difference(dumped, h5dump(offline_dir, name + ".xdmf.h5")), "") << "the companion's h5dump";
+    snapshots += offline.snapshots;
+    std::printf("%s: %ld frames, %ld snapshots listed, the same sidecar\n", name.c_str(), frames, offline.snapshots);
+  }
+  EXPECT_GE(parts, 3) << daemon->err();
+  EXPECT_GT(snapshots, 0) << "no part listed a particle snapshot";
+  expect_no_sidecar_temporaries(dir.path());
+}
+
+TEST(DaemonRecording, ASidecarThatCannotBeWrittenLeavesTheRecordingWhole) {
+  // The first part's companion cannot be put in place (a directory holds its
+  // name): that part's sidecar is logged as not written, the part itself is
+  // closed and complete, and the recording goes on with the next parts, their
+  // sidecars written.
+  const int domain = granflow::test::dds_domain::recording_sidecar_failure;
+  TempDir dir;
+  const std::string path = dir.file("run.h5");
+  std::filesystem::create_directories(dir.file("run.xdmf.h5/taken"));
+  auto daemon = start_daemon(domain, "silo", "config/tests/silo_small.toml",
+                             {"--pace", "0.05", "--record", path, "--record-hz", "20", "--status-hz", "10",
+                              "--record-max-seconds", "1"});
+  DaemonClient client(domain, "silo");
+  ASSERT_TRUE(client.wait_for_daemon()) << daemon->err();
+  const auto third_part = [](const granflow::Status& s) { return s.recording().find("run-002.h5") != std::string::npos; };
+  const auto later = client.wait_status(30, third_part);
+  ASSERT_TRUE(later) << daemon->err();
+  EXPECT_EQ(later->recording().rfind("recording ", 0), 0u) << later->recording();
+  daemon->signal(SIGTERM);
+  ASSERT_EQ(daemon->wait_for(20), 0) << daemon->err();
+
+  EXPECT_EQ(count(daemon->err(), "XDMF sidecar of " + path + " not written"), 1u) << daemon->err();
+  EXPECT_EQ(count(daemon->err(), "recording stopped"), 0u) << daemon->err();
+  EXPECT_FALSE(std::filesystem::exists(dir.file("run.xdmf"))) << "an XDMF file naming no companion";
+  {
+    const H5::H5File f(path, H5F_ACC_RDONLY);  // closed: opens without repair
+    expect_complete_frames(f, granflow::test::dims(f.openDataSet("/frames/time"))[0]);
+  }
+  EXPECT_TRUE(std::filesystem::exists(dir.file("run-001.xdmf")));
+  EXPECT_TRUE(std::filesystem::exists(dir.file("run-001.xdmf.h5")));
+  expect_no_sidecar_temporaries(dir.path());
 }
 
 TEST(DaemonRecording, SigkillAtRandomMomentsKeepsEveryFlushedFrame) {

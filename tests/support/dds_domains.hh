@@ -66,6 +66,8 @@ inline constexpr int recording_rollover = 161;
 inline constexpr int recording_sigkill = 162;
 inline constexpr int recording_unwritable = 163;
 inline constexpr int recording_size_limit = 164;
+inline constexpr int recording_sidecar = 165;
+inline constexpr int recording_sidecar_failure = 166;
 
 // granreplay (tests/integration/granreplay_test.cc): 180-189.
 inline constexpr int granreplay_frames = 180;
