@@ -30,3 +30,8 @@ set_target_properties(drainage_widths PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAK
 add_executable(push_band_widths push_band_widths.cc)
 target_link_libraries(push_band_widths PRIVATE granflow_run granflow_io granflow_model CLI11::CLI11)
 set_target_properties(push_band_widths PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+# granflowd's recorder closing a part of N frames: the session file's close and
+# its XDMF sidecar, the time frames wait in the handoff (docs/benchmarks.md).
+add_executable(bench_recorder_part_close bench_recorder_part_close.cc)
+target_link_libraries(bench_recorder_part_close PRIVATE granflow_daemon CLI11::CLI11)
+set_target_properties(bench_recorder_part_close PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
