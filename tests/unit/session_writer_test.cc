@@ -633,7 +633,7 @@ TEST(LiveSidecar, AFailureDropsTheSidecarAndFinishRethrowsIt) {
   LiveSidecar sidecar(tmp.file("s.h5"), session_sidecar_layout(g, nullptr));
   EXPECT_FALSE(std::filesystem::is_empty(tmp.path())) << "no temporary companion while the sidecar is built";
   const Fields x = make_fields(g, 0);
-  const FrameView frame{.time = 0, .phi = x.phi, .velocity = x.velocity, .stress = x.stress, .surface = x.surface};
+  const FrameView frame{.time = 0, .phi = x.phi, .velocity = x.velocity, .stress = x.stress, .surface = x.surface, .solid = {}};
   sidecar.add_frame(frame);
   FrameView refused = frame;
   refused.velocity = refused.velocity.first(3);
