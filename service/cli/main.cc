@@ -21,6 +21,7 @@
 #include <string>
 
 #include <CLI/CLI.hpp>
+#include <spdlog/spdlog.h>
 
 #include "cli/compare_command.hh"
 #include "run/logging.hh"
@@ -28,6 +29,7 @@
 #include "cli/run_command.hh"
 #include "cli/scene_command.hh"
 #include "cli/xdmf_command.hh"
+#include "io/hdf5_abandon.hh"
 #include "model/errors.hh"
 
 namespace {
@@ -75,18 +77,21 @@ int main(int argc, char** argv) {
     return rc == 0 ? 0 : 64;
   }
 
+  int rc = 64;
   try {
-    if (run_cmd->parsed()) return granflow::run_command(run);
-    if (scene_cmd->parsed()) return granflow::scene_command(scene);
-    if (compare_cmd->parsed()) return granflow::compare_command(compare);
-    if (plot_cmd->parsed()) return granflow::plot_command(plot);
-    if (xdmf_cmd->parsed()) return granflow::xdmf_command(xdmf);
-    return 64;
+    if (run_cmd->parsed()) rc = granflow::run_command(run);
+    else if (scene_cmd->parsed()) rc = granflow::scene_command(scene);
+    else if (compare_cmd->parsed()) rc = granflow::compare_command(compare);
+    else if (plot_cmd->parsed()) rc = granflow::plot_command(plot);
+    else if (xdmf_cmd->parsed()) rc = granflow::xdmf_command(xdmf);
   } catch (const granflow::Interrupted& e) {
     report(e);
-    return 128 + e.signal;
+    rc = 128 + e.signal;
   } catch (const std::exception& e) {
     report(e);
-    return granflow::exit_code(e);
+    rc = granflow::exit_code(e);
   }
+  // A session cut off after a failed write is still open in HDF5 (io/hdf5_abandon.hh).
+  granflow::exit_without_hdf5_cleanup_if_abandoned(rc, [] { spdlog::shutdown(); });
+  return rc;
 }

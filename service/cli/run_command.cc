@@ -269,6 +269,9 @@ int run_command(const RunOptions& o) {
 
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
+  // A file-size limit makes a write fail with EFBIG (an OutputError the run
+  // reports) instead of killing the process (as granflowd does).
+  std::signal(SIGXFSZ, SIG_IGN);
 
   RunSummary summary;
   summary.scene = scene.name;
@@ -295,9 +298,17 @@ int run_command(const RunOptions& o) {
       if (summary.status != e.what()) logger("io")->error("{}: the last frames were not written: {}", o.out, e.what());
     }
     summary.frames = writer->frames(), summary.snapshots = writer->snapshots();
+    if (writer->failed())
+      logger("io")->error("{}: the session stopped at a failed write and was never closed; its {} frames and {} "
+                          "particle snapshots written before are on disk: repair it with "
+                          "`h5clear -s --increment {}` (hdf5-tools; docs/session.md) before opening it, then "
+                          "`granflow xdmf {}` makes its ParaView sidecar",
+                          o.out, summary.frames, summary.snapshots, o.out, o.out);
   }
-  if (summary.frames > 0) {
-    // The ParaView sidecar of what was recorded, also after a failure or an interrupt.
+  if (summary.frames > 0 && !writer->failed()) {
+    // The ParaView sidecar of what was recorded, also after an interrupt or a
+    // failure of the model (a failed write leaves none: the session needs its
+    // repair first, and the disk that refused it would likely refuse the sidecar).
     try {
       const Stopwatch xdmf_clock;
       const XdmfSidecar s = writer->finish_sidecar();

@@ -19,6 +19,7 @@
 
 #include <CLI/CLI.hpp>
 #include <fmt/ranges.h>
+#include <spdlog/spdlog.h>
 
 #include "run/logging.hh"
 #include "run/checkpoints.hh"
@@ -27,6 +28,7 @@
 #include "daemon/latest_checkpoint.hh"
 #include "dds/shm_cleanup.hh"
 #include "dds/transport_config.hh"
+#include "io/hdf5_abandon.hh"
 #include "io/scene_file.hh"
 #include "model/errors.hh"
 
@@ -67,6 +69,7 @@ int main(int argc, char** argv) {
     return rc == 0 ? 0 : 64;
   }
 
+  int rc = 0;
   try {
     granflow::setup_logging(o.log_level);
     granflow::pace_factor(o.pace);  // a bad --pace is a usage error before anything starts
@@ -104,9 +107,12 @@ int main(int argc, char** argv) {
       daemon.run(g_stop);
     }
     log->info("stopped cleanly");
-    return 0;
+    rc = 0;
   } catch (const std::exception& e) {
     report(e);
-    return granflow::exit_code(e);
+    rc = granflow::exit_code(e);
   }
+  // A recording cut off after a failed write is still open in HDF5 (io/hdf5_abandon.hh).
+  granflow::exit_without_hdf5_cleanup_if_abandoned(rc, [] { spdlog::shutdown(); });
+  return rc;
 }

@@ -7,6 +7,7 @@ add_library(granflow_io STATIC
   quoted_string.cc
   text_lines.cc
   hdf5_errors.cc
+  hdf5_abandon.cc
   packing_file.cc
   packing_cache.cc
   session_writer.cc

@@ -3,13 +3,12 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <vector>
-
-#include <fcntl.h>
-#include <unistd.h>
 
 #include <H5Cpp.h>
 
+#include "io/hdf5_abandon.hh"
 #include "io/hdf5_errors.hh"
 #include "io/write_journal.hh"
 #include "model/verify.hh"
@@ -183,7 +182,10 @@ H5::DataSet create_table(H5::H5File& file, const char* name, const H5::CompType&
 struct SessionWriter::Impl {
   std::string path;
   Grid grid;
-  H5::H5File file;
+  /// The session file, on the heap so that abandon() can leak one whose close
+  /// failed (its destructor would close it again: io/hdf5_abandon.hh).
+  std::unique_ptr<H5::H5File> file_holder = std::make_unique<H5::H5File>();
+  H5::H5File& file = *file_holder;
   H5::DataSet time, step, phi, velocity, stress, surface, solid;
   long frames = 0;
   bool open = false;
@@ -460,6 +462,14 @@ void SessionWriter::flush() {
 void SessionWriter::close() {
   Impl& m = *impl_;
   if (!m.open) return;
+  // Flushed first: a failed flush leaves the file whole enough to be cut off,
+  // where a failed close leaves nothing HDF5 can touch again (hdf5_abandon.hh).
+  try {
+    hdf5_guard(m.path, "cannot close the session file", [&] { m.file.flush(H5F_SCOPE_GLOBAL); });
+  } catch (...) {
+    abandon();
+    throw;
+  }
   m.open = false;
   hdf5_guard(m.path, "cannot close the session file", [&] {
     for (H5::DataSet* ds : m.datasets()) ds->close();
@@ -471,27 +481,9 @@ void SessionWriter::abandon() {
   Impl& m = *impl_;
   if (!m.open) return;
   m.open = false;
-  void* handle = nullptr;
-  // The sec2 driver (HDF5's default) hands out its int file descriptor; it now
-  // points to /dev/null (writes vanish, no size limit applies), so the close
-  // below, and anything HDF5 still had to write, cannot reach the file.
-  if (H5Fget_vfd_handle(m.file.getId(), H5P_DEFAULT, &handle) >= 0 && handle) {
-    const int fd = *static_cast<int*>(handle);
-    const int null_fd = ::open("/dev/null", O_RDWR | O_CLOEXEC);
-    if (null_fd >= 0) {
-      ::dup2(null_fd, fd);  // drops the file's last reference
-      ::close(null_fd);
-    }
-  }
-  try {
+  abandon_hdf5_file(m.file_holder, [&] {
     for (H5::DataSet* ds : m.datasets()) ds->close();
-    m.file.close();
-  } catch (const H5::Exception&) {
-    // A file whose close failed must not be closed again (HDF5 1.10 crashes
-    // on the second try): a leaked reference keeps the destructor from it.
-    static std::vector<std::unique_ptr<H5::H5File>>* leaked = new std::vector<std::unique_ptr<H5::H5File>>;
-    leaked->push_back(std::make_unique<H5::H5File>(m.file));
-  }
+  });
 }
 
 long SessionWriter::frames() const { return impl_->frames; }

@@ -74,6 +74,10 @@ void SessionWriterThread::loop() {
     if (!failed) add_to_sidecar(item);
     lock.lock();
     if (failed) {
+      // The file keeps the state of its last successful flush: nothing more
+      // reaches it (and HDF5's close at exit does not retry the failed one,
+      // which crashed it).
+      writer_->abandon();
       failure_ = failed;
       queue_.clear();
       changed_.notify_all();
@@ -123,6 +127,11 @@ XdmfSidecar SessionWriterThread::finish_sidecar() {
   if (!sidecar_) throw std::logic_error("finish_sidecar(): no sidecar (none asked for, or finished already)");
   const std::unique_ptr<LiveSidecar> sidecar = std::move(sidecar_);
   return sidecar->finish();
+}
+
+bool SessionWriterThread::failed() const {
+  std::lock_guard lock(mutex_);
+  return failure_ != nullptr;
 }
 
 long SessionWriterThread::frames() const {

@@ -8,9 +8,11 @@
 // synchronously, byte for byte in content. A failed write stops the thread;
 // the next append() or close() rethrows its exception (OutputError), so a run
 // learns of it one frame later than a synchronous writer would tell it. The
-// file is then left as a failed synchronous write leaves it (closed at
-// destruction, errors swallowed; SessionWriter::abandon is not used: on a plain
-// session HDF5 1.10 crashes destroying a file whose close failed).
+// writer is then abandoned (SessionWriter::abandon): nothing more reaches the
+// file, which keeps the frames of its last successful flush and, never closed,
+// opens after `h5clear -s --increment` (docs/session.md). Closing it instead
+// would fail again, and HDF5 1.10 crashes retrying that close at exit (a
+// file-size limit made `granflow run` end in SIGSEGV instead of exit 74).
 #pragma once
 
 #include <condition_variable>
@@ -66,6 +68,7 @@ class SessionWriterThread {
 
   long frames_queued() const { return frames_queued_; }        ///< frames handed to append()
   long snapshots_queued() const { return snapshots_queued_; }  ///< snapshots handed to append_particles()
+  bool failed() const;      ///< a write failed (the file was abandoned)
   long frames() const;      ///< frames written to the file
   long snapshots() const;   ///< snapshots written to the file
   const std::string& path() const { return writer_->path(); }

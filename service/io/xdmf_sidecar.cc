@@ -17,6 +17,7 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
+#include "io/hdf5_abandon.hh"
 #include "io/hdf5_errors.hh"
 #include "model/errors.hh"
 #include "model/verify.hh"
@@ -377,7 +378,10 @@ struct XdmfSidecarBuilder::Impl {
   std::string session_name;        ///< the session relative to the companion's directory
   SessionLayout s;                 ///< the grid, and the frames and snapshots added so far
   TemporaryGuard companion_tmp;    ///< the companion being written
-  H5::H5File out;
+  /// The companion, on the heap so that one whose writes failed can be cut off
+  /// and, if its close fails, leaked (io/hdf5_abandon.hh).
+  std::unique_ptr<H5::H5File> out_holder = std::make_unique<H5::H5File>();
+  H5::H5File& out = *out_holder;
   std::vector<float> speed, pressure;
   bool finished = false;
 };
@@ -435,7 +439,11 @@ XdmfSidecarBuilder::XdmfSidecarBuilder(const std::string& h5_path, const Sidecar
   });
 }
 
-XdmfSidecarBuilder::~XdmfSidecarBuilder() = default;  // an unfinished companion's temporary is removed
+XdmfSidecarBuilder::~XdmfSidecarBuilder() {
+  // An unfinished companion is not kept (its temporary is removed); cut off, so
+  // one whose writes failed is not closed a second time (hdf5_abandon.hh).
+  if (!impl_->finished) abandon_hdf5_file(impl_->out_holder);
+}
 
 void XdmfSidecarBuilder::add_frame(double time, std::span<const float> velocity, std::span<const float> stress) {
   Impl& m = *impl_;
@@ -507,6 +515,13 @@ long XdmfSidecarBuilder::frames() const { return long(impl_->s.time.size()); }
 XdmfSidecar XdmfSidecarBuilder::finish() {
   Impl& m = *impl_;
   VERIFY(!m.finished, "finish() twice");
+  // Flushed first: a failed flush leaves the companion whole enough to be cut
+  // off (the destructor does), where a failed close leaves nothing HDF5 can
+  // touch again (hdf5_abandon.hh).
+  hdf5_guard(m.companion_tmp.path, "cannot close the XDMF companion", [&] {
+    m.out.flush(H5F_SCOPE_GLOBAL);
+    return 0;
+  });
   m.finished = true;
   hdf5_guard(m.companion_tmp.path, "cannot close the XDMF companion", [&] {
     m.out.close();

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -249,6 +250,50 @@ TEST(Cli, InstabilityKeepsTheFramesWritten) {
   EXPECT_EQ(test::dims(file.openDataSet("/frames/stress")).at(0), hsize_t(frames));
   for (double v : test::read_all(file.openDataSet("/frames/stress"))) ASSERT_TRUE(std::isfinite(v));
   for (double v : test::read_all(file.openDataSet("/frames/velocity"))) ASSERT_TRUE(std::isfinite(v));
+}
+
+TEST(Cli, AFileSizeLimitExits74AndKeepsTheFramesWritten) {
+  // A write that fails (RLIMIT_FSIZE, EFBIG: as a full disk) ends the run with
+  // exit 74 naming the cause and the repair, not with a crash (HDF5 1.10 used
+  // to segfault at exit retrying the failed close); every frame and snapshot
+  // written before the failure is in the file once repaired, complete.
+  test::TempDir tmp;
+  const std::string h5 = tmp.file("limited.h5"), json = tmp.file("limited.json");
+  const std::string silo = GRANFLOW_SOURCE_DIR "/config/tests/silo_push_recycle_small.toml";  // coupled
+  const auto r = test::run_process({"/usr/bin/prlimit", "--fsize=600000", "--", GRANFLOW_BIN, "run", silo,
+                                    "--duration", "30", "--frame-every", "0.05", "--particles-every", "0.25",
+                                    "--out", h5, "--summary-json", json});
+  EXPECT_EQ(r.exit_code, 74) << r.err;
+  EXPECT_NE(r.err.find("File too large"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("h5clear -s --increment " + h5), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("H5Fclose failed"), std::string::npos) << "HDF5 retried the failed close: " << r.err;
+  const auto py = python(
+      "import json, sys\n"
+      "d = json.load(open(sys.argv[1]))\n"
+      "assert 'File too large' in d['status'], d\n"
+      "print(d['frames'], d['snapshots'])\n",
+      {json});
+  ASSERT_EQ(py.exit_code, 0) << py.err;
+  long frames = 0, snapshots = 0;
+  ASSERT_EQ(std::sscanf(py.out.c_str(), "%ld %ld", &frames, &snapshots), 2) << py.out;
+  EXPECT_GE(frames, 10);
+  EXPECT_GE(snapshots, 1);
+  EXPECT_LE(std::filesystem::file_size(h5), 600000u);
+
+  const auto repair = test::run_process({"/usr/bin/h5clear", "-s", "--increment", h5});
+  ASSERT_EQ(repair.exit_code, 0) << repair.out << repair.err;
+  H5::H5File file(h5, H5F_ACC_RDONLY);
+  const size_t on_disk = test::read_all(file.openDataSet("/frames/time")).size();
+  EXPECT_GE(on_disk, size_t(frames));
+  EXPECT_LE(on_disk, size_t(frames) + 1);  // the failed frame's own time entry may have reached the disk
+  for (const char* name : {"phi", "velocity", "stress", "surface"}) {
+    const H5::DataSet ds = file.openDataSet(std::string("/frames/") + name);
+    const std::vector<double> v = test::read_all(ds);
+    const size_t per_frame = v.size() / test::dims(ds).at(0);
+    ASSERT_GE(v.size(), size_t(frames) * per_frame) << name;
+    for (size_t i = 0; i < size_t(frames) * per_frame; ++i) ASSERT_TRUE(std::isfinite(v[i])) << name << " frame " << i / per_frame;
+  }
+  EXPECT_GE(test::read_all(file.openDataSet("/particles/all/position/time")).size(), size_t(snapshots));
 }
 
 TEST(Cli, TooLargeForcedStepIsReportedNotWrittenAsNaN) {
