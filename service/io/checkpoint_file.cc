@@ -13,6 +13,7 @@
 #include <H5Cpp.h>
 #include <fmt/format.h>
 
+#include "io/hdf5_abandon.hh"
 #include "io/hdf5_errors.hh"
 #include "io/write_journal.hh"
 #include "model/errors.hh"
@@ -59,8 +60,8 @@ std::string utc_now() {
   return text;
 }
 
-void write_file(const std::string& path, const Checkpoint& c) {
-  H5::H5File file(path, H5F_ACC_TRUNC);
+/// Everything of the checkpoint into `file` (its groups closed on return).
+void write_contents(H5::H5File& file, const Checkpoint& c) {
   H5::Group root = file.openGroup("/");
   const ModelState& m = c.state;
   const ContinuumState& f = m.continuum.fields;
@@ -139,8 +140,18 @@ void write_file(const std::string& path, const Checkpoint& c) {
     write_double(disc, "particle_push_largest", d.particle_clamps.largest_push);
     write_double(disc, "particle_push_total", d.particle_clamps.total_push);
   }
-  file.flush(H5F_SCOPE_GLOBAL);
-  file.close();
+}
+
+void write_file(const std::string& path, const Checkpoint& c) {
+  auto file = std::make_unique<H5::H5File>(path, H5F_ACC_TRUNC);
+  try {
+    write_contents(*file, c);
+    file->flush(H5F_SCOPE_GLOBAL);
+  } catch (...) {
+    abandon_hdf5_file(file);  // a failed write is cut off (its temporary is removed)
+    throw;
+  }
+  close_hdf5_file(file);  // a failed close leaks it rather than closing twice (hdf5_abandon.hh)
 }
 
 /// fsync of a file or directory; throws OutputError.

@@ -3,9 +3,12 @@
 #include <atomic>
 #include <cstdio>
 #include <cstdlib>
+#include <string>
 
 #include <fcntl.h>
 #include <unistd.h>
+
+#include "io/hdf5_errors.hh"
 
 namespace granflow {
 
@@ -22,8 +25,19 @@ void exit_without_hdf5_cleanup_if_abandoned(int code, const std::function<void()
   std::_Exit(code);
 }
 
+void close_hdf5_file(std::unique_ptr<H5::H5File>& file) {
+  try {
+    file->close();
+  } catch (...) {
+    any_abandoned.store(true);
+    (void)file.release();  // never closed again by its destructor
+    throw;
+  }
+}
+
 void abandon_hdf5_file(std::unique_ptr<H5::H5File>& file, const std::function<void()>& close_objects) {
   any_abandoned.store(true);
+  const std::string failure = last_hdf5_error();  // what is being reported, not this cleanup's errors
   void* handle = nullptr;
   // The sec2 driver hands out its int file descriptor; it now points to
   // /dev/null (writes vanish, no size limit or full disk applies).
@@ -37,13 +51,10 @@ void abandon_hdf5_file(std::unique_ptr<H5::H5File>& file, const std::function<vo
   }
   try {
     if (close_objects) close_objects();
-    file->close();
+    close_hdf5_file(file);  // can fail all the same: /dev/null refuses the truncation to the allocated end
   } catch (const H5::Exception&) {
-    // The close can fail all the same (it may truncate the file to its
-    // allocated end, which /dev/null refuses): the object is leaked, so its
-    // destructor never closes it a second time.
-    (void)file.release();
   }
+  restore_hdf5_error(failure);
 }
 
 }  // namespace granflow

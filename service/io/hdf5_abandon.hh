@@ -26,7 +26,13 @@ namespace granflow {
 /// (`file` released) if that fails. Never throws.
 void abandon_hdf5_file(std::unique_ptr<H5::H5File>& file, const std::function<void()>& close_objects = {});
 
-/// Whether this process abandoned a file.
+/// Closes `file`. A close that fails (it flushes, and extends or truncates the
+/// file to its allocated end: a full disk or a file-size limit can refuse it
+/// even after a successful flush) leaks the object, never closed again, marks
+/// the process as having abandoned a file, and rethrows.
+void close_hdf5_file(std::unique_ptr<H5::H5File>& file);
+
+/// Whether this process abandoned a file (or leaked one whose close failed).
 bool hdf5_files_abandoned();
 
 /// If a file was abandoned: runs `flush_logs`, flushes stdio and ends the

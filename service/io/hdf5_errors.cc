@@ -1,5 +1,6 @@
 #include "io/hdf5_errors.hh"
 
+#include <utility>
 #include <vector>
 
 namespace granflow {
@@ -46,5 +47,7 @@ void install_hdf5_error_handler() {
 std::string last_hdf5_error() { return g_last_error; }
 
 void clear_hdf5_error() { g_last_error.clear(); }
+
+void restore_hdf5_error(std::string text) { g_last_error = std::move(text); }
 
 }  // namespace granflow

@@ -22,6 +22,10 @@ std::string last_hdf5_error();
 /// Forgets the last error text (so a later report is not a stale one).
 void clear_hdf5_error();
 
+/// Puts back a text last_hdf5_error() returned (after cleanup calls whose own
+/// errors must not replace the failure being reported).
+void restore_hdf5_error(std::string text);
+
 /// Runs `f`; an H5::Exception from it becomes OutputError "<path>: <what>: <cause>".
 template <class F>
 auto hdf5_guard(const std::string& path, std::string_view what, F&& f) -> decltype(f()) {

@@ -473,7 +473,7 @@ void SessionWriter::close() {
   m.open = false;
   hdf5_guard(m.path, "cannot close the session file", [&] {
     for (H5::DataSet* ds : m.datasets()) ds->close();
-    m.file.close();
+    close_hdf5_file(m.file_holder);
   });
 }
 

@@ -524,7 +524,7 @@ XdmfSidecar XdmfSidecarBuilder::finish() {
   });
   m.finished = true;
   hdf5_guard(m.companion_tmp.path, "cannot close the XDMF companion", [&] {
-    m.out.close();
+    close_hdf5_file(m.out_holder);
     return 0;
   });
   TemporaryGuard xdmf_tmp{make_temporary(m.xdmf)};

@@ -296,6 +296,22 @@ TEST(Cli, AFileSizeLimitExits74AndKeepsTheFramesWritten) {
   EXPECT_GE(test::read_all(file.openDataSet("/particles/all/position/time")).size(), size_t(snapshots));
 }
 
+TEST(Cli, ACheckpointThatCannotBeWrittenExits74AndLeavesNoFile) {
+  // A checkpoint bigger than the file-size limit: the run stops with exit 74
+  // naming the cause, not with a crash (its close failed, and HDF5 1.10
+  // crashed retrying it), and neither the checkpoint nor its temporary is left.
+  test::TempDir tmp;
+  const std::string dir = tmp.file("ckpt");
+  const std::string silo = GRANFLOW_SOURCE_DIR "/config/tests/silo_push_recycle_small.toml";  // coupled
+  const auto r = test::run_process({"/usr/bin/prlimit", "--fsize=60000", "--", GRANFLOW_BIN, "run", silo,
+                                    "--duration", "2", "--checkpoint-every", "1", "--checkpoint-dir", dir});
+  EXPECT_EQ(r.exit_code, 74) << r.err;
+  EXPECT_NE(r.err.find("cannot write the checkpoint"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("File too large"), std::string::npos) << r.err;
+  ASSERT_TRUE(std::filesystem::is_directory(dir));
+  EXPECT_TRUE(std::filesystem::is_empty(dir)) << "a partial checkpoint or its temporary was left";
+}
+
 TEST(Cli, TooLargeForcedStepIsReportedNotWrittenAsNaN) {
   // Verification 7 through the real binary: a forced step 1.5 times the
   // predicted limit (0.744 h / c_p with the default damping; h / c_p = 0.046
