@@ -305,7 +305,7 @@ int run_command(const RunOptions& o) {
                           "`granflow xdmf {}` makes its ParaView sidecar",
                           o.out, summary.frames, summary.snapshots, o.out, o.out);
   }
-  if (summary.frames > 0 && !writer->failed()) {
+  if (writer && summary.frames > 0 && !writer->failed()) {
     // The ParaView sidecar of what was recorded, also after an interrupt or a
     // failure of the model (a failed write leaves none: the session needs its
     // repair first, and the disk that refused it would likely refuse the sidecar).

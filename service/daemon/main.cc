@@ -112,7 +112,7 @@ int main(int argc, char** argv) {
     report(e);
     rc = granflow::exit_code(e);
   }
-  // A recording cut off after a failed write is still open in HDF5 (io/hdf5_abandon.hh).
-  granflow::exit_without_hdf5_cleanup_if_abandoned(rc, [] { spdlog::shutdown(); });
+  // A file whose close failed is leaked, and HDF5's cleanup at exit would retry it (io/hdf5_abandon.hh).
+  granflow::exit_without_hdf5_cleanup_if_leaked(rc, [] { spdlog::shutdown(); });
   return rc;
 }

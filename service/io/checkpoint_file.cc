@@ -146,12 +146,11 @@ void write_file(const std::string& path, const Checkpoint& c) {
   auto file = std::make_unique<H5::H5File>(path, H5F_ACC_TRUNC);
   try {
     write_contents(*file, c);
-    file->flush(H5F_SCOPE_GLOBAL);
   } catch (...) {
     abandon_hdf5_file(file);  // a failed write is cut off (its temporary is removed)
     throw;
   }
-  close_hdf5_file(file);  // a failed close leaks it rather than closing twice (hdf5_abandon.hh)
+  flush_and_close_hdf5_file(file);  // a failed close leaks it rather than closing twice (hdf5_abandon.hh)
 }
 
 /// fsync of a file or directory; throws OutputError.

@@ -274,71 +274,76 @@ SessionWriter::SessionWriter(const std::string& path, const Grid& grid, const st
   impl_->path = path;
   impl_->grid = grid;
   VERIFY(grid.nx > 0 && grid.ny > 0 && grid.nz > 0, "session grid must have cells");
-  hdf5_guard(path, "cannot create the session file", [&] {
-    Impl& m = *impl_;
-    H5::FileAccPropList access;
-    // SWMR needs the 1.10 file format (and so a reader of HDF5 >= 1.10).
-    if (recording) access.setLibverBounds(H5F_LIBVER_LATEST, H5F_LIBVER_LATEST);
-    m.file = H5::H5File(path, H5F_ACC_TRUNC, H5::FileCreatPropList::DEFAULT, access);
-    m.open = true;
-    write_string_attr(m.file, "format", "granflow-session");
-    write_int_attr(m.file, "format_version", recording ? 2 : 1);
-    if (recording) {
-      m.recording = true;
-      write_fixed_string_attr(m.file, "writer", recording->writer);
-      write_fixed_string_attr(m.file, "unit", recording->unit);
-      write_double_attr(m.file, "bead_diameter", {recording->bead_diameter});
-      write_int_attr(m.file, "part", recording->part);
-      write_fixed_string_attr(m.file, "previous", recording->previous);
-    }
+  try {
+    hdf5_guard(path, "cannot create the session file", [&] {
+      Impl& m = *impl_;
+      H5::FileAccPropList access;
+      // SWMR needs the 1.10 file format (and so a reader of HDF5 >= 1.10).
+      if (recording) access.setLibverBounds(H5F_LIBVER_LATEST, H5F_LIBVER_LATEST);
+      m.file = H5::H5File(path, H5F_ACC_TRUNC, H5::FileCreatPropList::DEFAULT, access);
+      m.open = true;
+      write_string_attr(m.file, "format", "granflow-session");
+      write_int_attr(m.file, "format_version", recording ? 2 : 1);
+      if (recording) {
+        m.recording = true;
+        write_fixed_string_attr(m.file, "writer", recording->writer);
+        write_fixed_string_attr(m.file, "unit", recording->unit);
+        write_double_attr(m.file, "bead_diameter", {recording->bead_diameter});
+        write_int_attr(m.file, "part", recording->part);
+        write_fixed_string_attr(m.file, "previous", recording->previous);
+      }
 
-    H5::Group scene = m.file.createGroup("/scene");
-    write_string_attr(scene, "toml", scene_toml);
+      H5::Group scene = m.file.createGroup("/scene");
+      write_string_attr(scene, "toml", scene_toml);
 
-    H5::Group g = m.file.createGroup("/grid");
-    write_int_attr(g, "nx", grid.nx);
-    write_int_attr(g, "ny", grid.ny);
-    write_int_attr(g, "nz", grid.nz);
-    write_double_attr(g, "h", {grid.h});
-    write_double_attr(g, "hy", {grid.hy});
-    write_double_attr(g, "origin", {0.0, 0.0, 0.0});
+      H5::Group g = m.file.createGroup("/grid");
+      write_int_attr(g, "nx", grid.nx);
+      write_int_attr(g, "ny", grid.ny);
+      write_int_attr(g, "nz", grid.nz);
+      write_double_attr(g, "h", {grid.h});
+      write_double_attr(g, "hy", {grid.hy});
+      write_double_attr(g, "origin", {0.0, 0.0, 0.0});
 
-    H5::Group f = m.file.createGroup("/frames");
-    const hsize_t nz = grid.nz, ny = grid.ny, nx = grid.nx;
-    m.time = create_series(f, "time", H5::PredType::IEEE_F64LE, {}, false);
-    m.step = create_series(f, "step", H5::PredType::STD_I64LE, {}, false);
-    m.phi = create_series(f, "phi", H5::PredType::IEEE_F32LE, {nz, ny, nx}, true);
-    m.velocity = create_series(f, "velocity", H5::PredType::IEEE_F32LE, {nz, ny, nx, 3}, true);
-    m.stress = create_series(f, "stress", H5::PredType::IEEE_F32LE, {nz, ny, nx, 6}, true);
-    m.surface = create_series(f, "surface", H5::PredType::IEEE_F32LE, {nz, ny, nx}, true);
-    m.solid = create_series(f, "solid", H5::PredType::IEEE_F32LE, {nz, ny, nx}, true);
-    write_string_attr(m.time, "units", "tau");
-    write_string_attr(m.step, "units", "continuum steps");
-    write_string_attr(m.phi, "units", "1");
-    write_string_attr(m.velocity, "units", "sqrt(g d)");
-    write_string_attr(m.velocity, "components", "vx vy vz");
-    write_string_attr(m.stress, "units", "m g / d^2");
-    write_string_attr(m.stress, "components", "xx yy zz yz xz xy (Cauchy, tensile positive)");
-    write_string_attr(m.surface, "units", "d");
-    write_string_attr(m.solid, "units", "1 (fraction of the cell inside the pushed plate)");
-    if (recording) {
-      m.wall_time = create_series(f, "wall_time", H5::PredType::IEEE_F64LE, {}, false);
-      write_string_attr(m.wall_time, "units", "s since the recording started");
-      m.commands = create_table(m.file, "/commands", m.command_mem);
-      m.status = create_table(m.file, "/status", m.status_mem);
-      m.state = create_table(m.file, "/state", m.state_mem);
-    }
-    if (particles) {
-      VERIFY(particles->max_particles >= 0, "negative particle count");
-      m.create_particle_groups(*particles);
-    }
-    m.file.flush(H5F_SCOPE_GLOBAL);
-  });
-  if (recording) {
-    // Everything exists now: from here on the file only grows (SWMR creates nothing).
-    hdf5_guard(path, "cannot start SWMR write mode", [&] {
-      if (H5Fstart_swmr_write(impl_->file.getId()) < 0) throw H5::FileIException("H5Fstart_swmr_write", "failed");
+      H5::Group f = m.file.createGroup("/frames");
+      const hsize_t nz = grid.nz, ny = grid.ny, nx = grid.nx;
+      m.time = create_series(f, "time", H5::PredType::IEEE_F64LE, {}, false);
+      m.step = create_series(f, "step", H5::PredType::STD_I64LE, {}, false);
+      m.phi = create_series(f, "phi", H5::PredType::IEEE_F32LE, {nz, ny, nx}, true);
+      m.velocity = create_series(f, "velocity", H5::PredType::IEEE_F32LE, {nz, ny, nx, 3}, true);
+      m.stress = create_series(f, "stress", H5::PredType::IEEE_F32LE, {nz, ny, nx, 6}, true);
+      m.surface = create_series(f, "surface", H5::PredType::IEEE_F32LE, {nz, ny, nx}, true);
+      m.solid = create_series(f, "solid", H5::PredType::IEEE_F32LE, {nz, ny, nx}, true);
+      write_string_attr(m.time, "units", "tau");
+      write_string_attr(m.step, "units", "continuum steps");
+      write_string_attr(m.phi, "units", "1");
+      write_string_attr(m.velocity, "units", "sqrt(g d)");
+      write_string_attr(m.velocity, "components", "vx vy vz");
+      write_string_attr(m.stress, "units", "m g / d^2");
+      write_string_attr(m.stress, "components", "xx yy zz yz xz xy (Cauchy, tensile positive)");
+      write_string_attr(m.surface, "units", "d");
+      write_string_attr(m.solid, "units", "1 (fraction of the cell inside the pushed plate)");
+      if (recording) {
+        m.wall_time = create_series(f, "wall_time", H5::PredType::IEEE_F64LE, {}, false);
+        write_string_attr(m.wall_time, "units", "s since the recording started");
+        m.commands = create_table(m.file, "/commands", m.command_mem);
+        m.status = create_table(m.file, "/status", m.status_mem);
+        m.state = create_table(m.file, "/state", m.state_mem);
+      }
+      if (particles) {
+        VERIFY(particles->max_particles >= 0, "negative particle count");
+        m.create_particle_groups(*particles);
+      }
+      m.file.flush(H5F_SCOPE_GLOBAL);
     });
+    if (recording) {
+      // Everything exists now: from here on the file only grows (SWMR creates nothing).
+      hdf5_guard(path, "cannot start SWMR write mode", [&] {
+        if (H5Fstart_swmr_write(impl_->file.getId()) < 0) throw H5::FileIException("H5Fstart_swmr_write", "failed");
+      });
+    }
+  } catch (...) {
+    abandon();  // a file made but not finished is cut off (io/hdf5_abandon.hh)
+    throw;
   }
 }
 
@@ -462,18 +467,11 @@ void SessionWriter::flush() {
 void SessionWriter::close() {
   Impl& m = *impl_;
   if (!m.open) return;
-  // Flushed first: a failed flush leaves the file whole enough to be cut off,
-  // where a failed close leaves nothing HDF5 can touch again (hdf5_abandon.hh).
-  try {
-    hdf5_guard(m.path, "cannot close the session file", [&] { m.file.flush(H5F_SCOPE_GLOBAL); });
-  } catch (...) {
-    abandon();
-    throw;
-  }
   m.open = false;
   hdf5_guard(m.path, "cannot close the session file", [&] {
-    for (H5::DataSet* ds : m.datasets()) ds->close();
-    close_hdf5_file(m.file_holder);
+    flush_and_close_hdf5_file(m.file_holder, [&] {
+      for (H5::DataSet* ds : m.datasets()) ds->close();
+    });
   });
 }
 

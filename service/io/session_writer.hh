@@ -187,8 +187,8 @@ class SessionWriter {
   void close();
 
   /// After a failed write: cuts the file off without writing anything more to
-  /// it. The file descriptor HDF5 holds is replaced by a read-only /dev/null, so
-  /// neither a later flush, nor the close, nor HDF5's cleanup at exit can
+  /// it (io/hdf5_abandon.hh): the file descriptor HDF5 holds now points to
+  /// /dev/null, so neither the close nor anything HDF5 still had to write can
   /// overwrite what is on disk (the file keeps the state of its last
   /// successful flush). Further calls are errors; close() then does nothing.
   void abandon();

@@ -384,6 +384,7 @@ struct XdmfSidecarBuilder::Impl {
   H5::H5File& out = *out_holder;
   std::vector<float> speed, pressure;
   bool finished = false;
+  bool failed = false;  ///< a write to the companion failed (it is cut off, not closed)
 };
 
 XdmfSidecarBuilder::XdmfSidecarBuilder(const std::string& h5_path, const SidecarLayout& layout,
@@ -413,6 +414,16 @@ XdmfSidecarBuilder::XdmfSidecarBuilder(const std::string& h5_path, const Sidecar
 
   install_hdf5_error_handler();
   m.companion_tmp.path = make_temporary(m.companion);
+  try {
+    create_companion(m);
+  } catch (...) {
+    abandon_hdf5_file(m.out_holder);  // made but not finished: cut off (io/hdf5_abandon.hh)
+    throw;
+  }
+}
+
+void XdmfSidecarBuilder::create_companion(Impl& m) {
+  const SessionLayout& s = m.s;
   const std::string& path = m.companion_tmp.path;
   m.out = hdf5_guard(path, "cannot create the XDMF companion", [&] {
     // HDF5 1.10 format (virtual datasets need it anyway): compact headers and
@@ -440,9 +451,18 @@ XdmfSidecarBuilder::XdmfSidecarBuilder(const std::string& h5_path, const Sidecar
 }
 
 XdmfSidecarBuilder::~XdmfSidecarBuilder() {
-  // An unfinished companion is not kept (its temporary is removed); cut off, so
-  // one whose writes failed is not closed a second time (hdf5_abandon.hh).
-  if (!impl_->finished) abandon_hdf5_file(impl_->out_holder);
+  // An unfinished companion is not kept (its temporary is removed). One whose
+  // writes failed is cut off, not closed (hdf5_abandon.hh).
+  Impl& m = *impl_;
+  if (m.finished) return;
+  if (m.failed) {
+    abandon_hdf5_file(m.out_holder);
+    return;
+  }
+  try {
+    close_hdf5_file(m.out_holder);
+  } catch (...) {
+  }
 }
 
 void XdmfSidecarBuilder::add_frame(double time, std::span<const float> velocity, std::span<const float> stress) {
@@ -457,31 +477,36 @@ void XdmfSidecarBuilder::add_frame(double time, std::span<const float> velocity,
   }
   const float nan = std::numeric_limits<float>::quiet_NaN();
   const hsize_t k = s.time.size(), nz = s.nz, ny = s.ny, nx = s.nx;
-  hdf5_guard(m.companion_tmp.path, fmt::format("writing frame {} of the XDMF companion", k), [&] {
-    H5::Group g = m.out.createGroup(fmt::format("/frame_{}", k));
-    // The session's frame k, in its series as they are now (k + 1 frames; they
-    // grow later, the mapped slice does not move).
-    const std::vector<hsize_t> scalar{nz, ny, nx}, scalar_source{k + 1, nz, ny, nx};
-    const VirtualMapping whole{{{0, 0, 0}, scalar}, {{k, 0, 0, 0}, {1, nz, ny, nx}}};
-    create_virtual(g, "phi", H5::PredType::IEEE_F32LE, scalar, m.session_name, "/frames/phi", scalar_source, {whole},
-                   &nan);
-    create_virtual(g, "surface", H5::PredType::IEEE_F32LE, scalar, m.session_name, "/frames/surface", scalar_source,
-                   {whole}, &nan);
-    if (s.solid)
-      create_virtual(g, "solid", H5::PredType::IEEE_F32LE, scalar, m.session_name, "/frames/solid", scalar_source,
+  try {
+    hdf5_guard(m.companion_tmp.path, fmt::format("writing frame {} of the XDMF companion", k), [&] {
+      H5::Group g = m.out.createGroup(fmt::format("/frame_{}", k));
+      // The session's frame k, in its series as they are now (k + 1 frames; they
+      // grow later, the mapped slice does not move).
+      const std::vector<hsize_t> scalar{nz, ny, nx}, scalar_source{k + 1, nz, ny, nx};
+      const VirtualMapping whole{{{0, 0, 0}, scalar}, {{k, 0, 0, 0}, {1, nz, ny, nx}}};
+      create_virtual(g, "phi", H5::PredType::IEEE_F32LE, scalar, m.session_name, "/frames/phi", scalar_source, {whole},
+                     &nan);
+      create_virtual(g, "surface", H5::PredType::IEEE_F32LE, scalar, m.session_name, "/frames/surface", scalar_source,
                      {whole}, &nan);
-    const VirtualMapping vectors{{{0, 0, 0, 0}, {nz, ny, nx, 3}}, {{k, 0, 0, 0, 0}, {1, nz, ny, nx, 3}}};
-    create_virtual(g, "velocity", H5::PredType::IEEE_F32LE, {nz, ny, nx, 3}, m.session_name, "/frames/velocity",
-                   {k + 1, nz, ny, nx, 3}, {vectors}, &nan);
-    std::vector<VirtualMapping> tensor;
-    for (hsize_t q = 0; q < 6; ++q)
-      tensor.push_back({{{0, 0, 0, q}, {nz, ny, nx, 1}}, {{k, 0, 0, 0, kTensor6FromSession[q]}, {1, nz, ny, nx, 1}}});
-    create_virtual(g, "stress", H5::PredType::IEEE_F32LE, {nz, ny, nx, 6}, m.session_name, "/frames/stress",
-                   {k + 1, nz, ny, nx, 6}, tensor, &nan);
-    write_floats(g, "speed", scalar, m.speed);
-    write_floats(g, "pressure", scalar, m.pressure);
-    return 0;
-  });
+      if (s.solid)
+        create_virtual(g, "solid", H5::PredType::IEEE_F32LE, scalar, m.session_name, "/frames/solid", scalar_source,
+                       {whole}, &nan);
+      const VirtualMapping vectors{{{0, 0, 0, 0}, {nz, ny, nx, 3}}, {{k, 0, 0, 0, 0}, {1, nz, ny, nx, 3}}};
+      create_virtual(g, "velocity", H5::PredType::IEEE_F32LE, {nz, ny, nx, 3}, m.session_name, "/frames/velocity",
+                     {k + 1, nz, ny, nx, 3}, {vectors}, &nan);
+      std::vector<VirtualMapping> tensor;
+      for (hsize_t q = 0; q < 6; ++q)
+        tensor.push_back({{{0, 0, 0, q}, {nz, ny, nx, 1}}, {{k, 0, 0, 0, kTensor6FromSession[q]}, {1, nz, ny, nx, 1}}});
+      create_virtual(g, "stress", H5::PredType::IEEE_F32LE, {nz, ny, nx, 6}, m.session_name, "/frames/stress",
+                     {k + 1, nz, ny, nx, 6}, tensor, &nan);
+      write_floats(g, "speed", scalar, m.speed);
+      write_floats(g, "pressure", scalar, m.pressure);
+      return 0;
+    });
+  } catch (...) {
+    m.failed = true;  // cut off, not closed (the destructor)
+    throw;
+  }
   s.time.push_back(time);
 }
 
@@ -491,21 +516,26 @@ void XdmfSidecarBuilder::add_snapshot(double time, int64_t present) {
   VERIFY(!m.finished, "add_snapshot() on a finished sidecar");
   VERIFY(s.particles && present >= 0 && hsize_t(present) <= s.rows, "a snapshot of a session without those particles");
   const hsize_t k = s.snapshot_time.size(), n = hsize_t(present), rows = s.rows;
-  if (n > 0) hdf5_guard(m.companion_tmp.path, "writing the particle snapshots of the XDMF companion", [&] {
-    const float nan = std::numeric_limits<float>::quiet_NaN();
-    const int64_t no_id = -1;
-    // The rows present of the session's snapshot k (no reader meets the NaN rows).
-    H5::Group g = m.out.createGroup(fmt::format("/snapshot_{}", k));
-    create_virtual(g, "position", H5::PredType::IEEE_F32LE, {n, 3}, m.session_name, "/particles/all/position/value",
-                   {k + 1, rows, 3}, {{{{0, 0}, {n, 3}}, {{k, 0, 0}, {1, n, 3}}}}, &nan);
-    create_virtual(g, "id", H5::PredType::STD_I64LE, {n}, m.session_name, "/particles/all/id/value", {k + 1, rows},
-                   {{{{0}, {n}}, {{k, 0}, {1, n}}}}, &no_id);
-    create_virtual(g, "diameter", H5::PredType::IEEE_F32LE, {n}, m.session_name, "/particles/all/diameter/value",
-                   {k + 1, rows}, {{{{0}, {n}}, {{k, 0}, {1, n}}}}, &nan);
-    create_virtual(g, "vertices", H5::PredType::STD_I64LE, {n}, ".", "/vertex_numbers", {rows},
-                   {{{{0}, {n}}, {{0}, {n}}}}, &no_id);
-    return 0;
-  });
+  try {
+    if (n > 0) hdf5_guard(m.companion_tmp.path, "writing the particle snapshots of the XDMF companion", [&] {
+      const float nan = std::numeric_limits<float>::quiet_NaN();
+      const int64_t no_id = -1;
+      // The rows present of the session's snapshot k (no reader meets the NaN rows).
+      H5::Group g = m.out.createGroup(fmt::format("/snapshot_{}", k));
+      create_virtual(g, "position", H5::PredType::IEEE_F32LE, {n, 3}, m.session_name, "/particles/all/position/value",
+                     {k + 1, rows, 3}, {{{{0, 0}, {n, 3}}, {{k, 0, 0}, {1, n, 3}}}}, &nan);
+      create_virtual(g, "id", H5::PredType::STD_I64LE, {n}, m.session_name, "/particles/all/id/value", {k + 1, rows},
+                     {{{{0}, {n}}, {{k, 0}, {1, n}}}}, &no_id);
+      create_virtual(g, "diameter", H5::PredType::IEEE_F32LE, {n}, m.session_name, "/particles/all/diameter/value",
+                     {k + 1, rows}, {{{{0}, {n}}, {{k, 0}, {1, n}}}}, &nan);
+      create_virtual(g, "vertices", H5::PredType::STD_I64LE, {n}, ".", "/vertex_numbers", {rows},
+                     {{{{0}, {n}}, {{0}, {n}}}}, &no_id);
+      return 0;
+    });
+  } catch (...) {
+    m.failed = true;  // cut off, not closed (the destructor)
+    throw;
+  }
   s.snapshot_time.push_back(time);
   s.present.push_back(n);
 }
@@ -515,16 +545,9 @@ long XdmfSidecarBuilder::frames() const { return long(impl_->s.time.size()); }
 XdmfSidecar XdmfSidecarBuilder::finish() {
   Impl& m = *impl_;
   VERIFY(!m.finished, "finish() twice");
-  // Flushed first: a failed flush leaves the companion whole enough to be cut
-  // off (the destructor does), where a failed close leaves nothing HDF5 can
-  // touch again (hdf5_abandon.hh).
-  hdf5_guard(m.companion_tmp.path, "cannot close the XDMF companion", [&] {
-    m.out.flush(H5F_SCOPE_GLOBAL);
-    return 0;
-  });
   m.finished = true;
   hdf5_guard(m.companion_tmp.path, "cannot close the XDMF companion", [&] {
-    close_hdf5_file(m.out_holder);
+    flush_and_close_hdf5_file(m.out_holder);
     return 0;
   });
   TemporaryGuard xdmf_tmp{make_temporary(m.xdmf)};

@@ -79,6 +79,8 @@ class XdmfSidecarBuilder {
 
  private:
   struct Impl;
+  /// The companion's file and, for a session with particles, its vertex numbers.
+  static void create_companion(Impl& m);
   std::unique_ptr<Impl> impl_;
 };
 

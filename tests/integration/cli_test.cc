@@ -296,6 +296,18 @@ TEST(Cli, AFileSizeLimitExits74AndKeepsTheFramesWritten) {
   EXPECT_GE(test::read_all(file.openDataSet("/particles/all/position/time")).size(), size_t(snapshots));
 }
 
+TEST(Cli, ASessionThatCannotBeMadeExits74) {
+  // The file-size limit is met while the session file is being made (its
+  // groups and empty series): exit 74 naming the cause, no crash.
+  test::TempDir tmp;
+  const std::string h5 = tmp.file("unmade.h5");
+  const auto r = test::run_process({"/usr/bin/prlimit", "--fsize=3000", "--", GRANFLOW_BIN, "run", kColumn,
+                                    "--duration", "0.1", "--out", h5});
+  EXPECT_EQ(r.exit_code, 74) << r.err;
+  EXPECT_NE(r.err.find("cannot create the session file"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("File too large"), std::string::npos) << r.err;
+}
+
 TEST(Cli, ACheckpointThatCannotBeWrittenExits74AndLeavesNoFile) {
   // A checkpoint bigger than the file-size limit: the run stops with exit 74
   // naming the cause, not with a crash (its close failed, and HDF5 1.10

@@ -3,10 +3,14 @@
 #include <algorithm>
 #include <cmath>
 
+#include "model/verify.hh"
+
 namespace granflow {
 
 void EquilibriumDamping::update(const std::vector<double>& force, const std::vector<double>& mass, double dt) {
   if (velocity_.empty()) return;
+  VERIFY(velocity_.size() == 3 * mass.size() && force.size() == velocity_.size() && force_.size() == velocity_.size(),
+         "equilibrium damping: 3 values per node");
   double stiffness = 0, inertia = 0;  // v . K v dt and v . M v
   for (size_t n = 0; n < mass.size(); ++n) {
     if (mass[n] <= 0) continue;
@@ -16,7 +20,7 @@ void EquilibriumDamping::update(const std::vector<double>& force, const std::vec
       inertia += mass[n] * v * v;
     }
   }
-  if (inertia <= 0 || stiffness <= 0) return;
+  if (!(inertia > 0) || !(stiffness > 0)) return;  // also NaN
   const double omega = std::sqrt(stiffness / (dt * inertia));
   damping_ = std::clamp(omega * dt, 1e-4, 0.5);
 }

@@ -6,7 +6,10 @@
 //
 //   omega^2 = (v . K v) / (v . M v) = -(v . (f_after - f_before)) / (dt v . M v),
 //
-// M the lumped nodal mass. The relaxation multiplies the velocity by
+// M the lumped nodal mass. (The force also holds the viscous stress of the
+// elastic damping, which follows the rate one step behind; at elastic_damping
+// 0, 0.3 and 0.6 the damping at step 200 of silo_w40 was 0.0667, 0.0662 and
+// 0.0663.) The relaxation multiplies the velocity by
 // 1 - omega dt each step: half of critical damping (2 omega dt) for that
 // mode, because the quotient of a mixed motion lies above its slowest mode,
 // which a critical damping of the quotient would overdamp. A fixed estimate
@@ -21,7 +24,8 @@ namespace granflow {
 
 class EquilibriumDamping {
  public:
-  /// Factor of the step: velocity *= 1 - damping(). None (0) before the first quotient.
+  /// Factor of the step: velocity *= 1 - damping(). None (0) before the first
+  /// positive quotient (the first step's: there is no motion before it).
   double damping() const { return damping_; }
 
   /// After the velocity update of a step: the quotient of the motion stored by
