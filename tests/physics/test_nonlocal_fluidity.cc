@@ -20,6 +20,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <random>
 #include <vector>
 
 #include "model/continuum/fluidity.hh"
@@ -97,6 +98,39 @@ TEST(NonlocalFluidity, ZeroSourceGivesZeroFluidity) {
   std::vector<double> g_loc(g.cells(), 0.0), inv_xi2(g.cells(), 0.01), fluidity(g.cells(), 0.5);
   solve_fluidity(g, material, g_loc, inv_xi2, 1e-10, 100, fluidity);
   for (double v : fluidity) EXPECT_EQ(v, 0.0);
+}
+
+// The solver keeps its neighbour lists while the material mask holds still:
+// a solver reused over a sequence of masks (some repeated) must give the bits
+// of a fresh solver on every solve, and build its lists only when the mask changes.
+TEST(NonlocalFluidity, ReusedSolverGivesTheBitsOfAFreshOne) {
+  Grid g;
+  g.nx = 12, g.ny = 1, g.nz = 9, g.h = g.hy = 2.5;
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> uniform(0.0, 1.0);
+  std::vector<double> g_loc(g.cells()), inv_xi2(g.cells());
+  auto mask_below = [&](int top) {  // material up to row `top`, less one notch
+    std::vector<char> m(g.cells(), 0);
+    for (int k = 0; k < top; ++k)
+      for (int i = 0; i < g.nx; ++i) m[g.cell(i, 0, k)] = !(k == top - 1 && i == 4);
+    return m;
+  };
+  const std::vector<std::vector<char>> masks = {mask_below(7), mask_below(7), mask_below(6), mask_below(6),
+                                                mask_below(7)};
+  FluiditySolver reused;
+  std::vector<double> warm_reused(g.cells(), 0.1), warm_fresh(g.cells(), 0.1);
+  for (const std::vector<char>& material : masks) {
+    for (size_t c = 0; c < g.cells(); ++c) {
+      g_loc[c] = 0.5 * uniform(rng);
+      inv_xi2[c] = 0.01 + 0.1 * uniform(rng);
+    }
+    const FluiditySolveReport a = reused.solve(g, material, g_loc, inv_xi2, 1e-6, 100, warm_reused);
+    const FluiditySolveReport b = solve_fluidity(g, material, g_loc, inv_xi2, 1e-6, 100, warm_fresh);
+    EXPECT_EQ(a.iterations, b.iterations);
+    EXPECT_EQ(a.residual, b.residual);
+    for (size_t c = 0; c < g.cells(); ++c) EXPECT_EQ(warm_reused[c], warm_fresh[c]) << "cell " << c;
+  }
+  EXPECT_EQ(reused.system_builds(), 3);  // masks 7, 6, 7
 }
 
 /// Parameters of the point tests: a patch at p = 10 under uniform pure shear.

@@ -52,13 +52,15 @@ struct FluiditySolveReport {
   double residual = 0;    ///< final |r| / |rhs| (0 when the right-hand side is 0)
 };
 
-/// Solves the screened Poisson problem above: the system of one step's
-/// material cells, held compactly (the material cells in cell order, each
-/// with its material neighbours in the order -x, +x, -z, +z, -y, +y), and the
-/// CG vectors, reused from step to step so a solve allocates nothing once the
-/// material has reached its largest extent. Same bits as a solve over all
-/// cells: the sums visit the material cells in cell order, and the cells
-/// outside contribute exact zeros.
+/// Solves the screened Poisson problem above: the system of the material
+/// cells, held compactly (the material cells in cell order, each with its
+/// material neighbours in the order -x, +x, -z, +z, -y, +y), and the CG
+/// vectors, reused from step to step so a solve allocates nothing once the
+/// material has reached its largest extent. The neighbour lists and weights
+/// depend on the material mask only: they are rebuilt when the mask (or the
+/// grid) differs from the last solve's, which at rest and in steady flow is
+/// rare. Same bits as a solve over all cells: the sums visit the material
+/// cells in cell order, and the cells outside contribute exact zeros.
 class FluiditySolver {
  public:
   /// Solves on the cells with material[c] != 0; `fluidity` holds the warm
@@ -69,10 +71,18 @@ class FluiditySolver {
                             const std::vector<double>& inv_xi2, double tolerance, int max_iterations,
                             std::vector<double>& fluidity);
 
- private:
-  /// y = A x over the material cells (compact indices).
-  void apply(const std::vector<double>& x, std::vector<double>& y) const;
+  /// Times the neighbour lists were built (the mask changed), since construction.
+  long system_builds() const { return builds_; }
 
+ private:
+  /// The compact cells, their neighbour lists and weights for `material` on `grid`.
+  void build_system(const Grid& grid, const std::vector<char>& material);
+  /// y = A x over the material cells (compact indices); returns x.y summed in cell order.
+  double apply(const std::vector<double>& x, std::vector<double>& y) const;
+
+  Grid grid_;                         ///< the grid of the built system
+  std::vector<char> material_;        ///< per grid cell: the mask the system was built for
+  long builds_ = 0;                   ///< build_system() calls
   std::vector<unsigned> compact_;     ///< per grid cell: its compact index (material cells)
   std::vector<size_t> cell_;          ///< grid cell of each material cell
   std::vector<unsigned> first_;       ///< neighbours of material cell m: first_[m] .. first_[m + 1]
