@@ -171,7 +171,7 @@ TEST(Objectivity, SymmetricElasticTrialEqualsTheMatrixForm) {
       worst_stress = std::max(worst_stress, std::abs(e.rotated[q] - rotated(row[q], col[q])) / 50.0);
       worst_stress = std::max(worst_stress, std::abs(e.trial[q] - trial(row[q], col[q])) / 50.0);
     }
-    worst_rate = std::max(worst_rate, std::abs(e.shear_rate - shear_rate(L)) / shear_rate(L));
+    worst_rate = std::max(worst_rate, std::abs(shear_rate(l) - shear_rate(L)) / shear_rate(L));
   }
   std::printf("symmetric trial against the matrix form: stress %.3g (relative to 50), shear rate %.3g\n", worst_stress,
               worst_rate);

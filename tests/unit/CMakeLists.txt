@@ -13,6 +13,7 @@ add_executable(granflow_unit_tests
   dem_reference_test.cc
   dem_comparison_test.cc
   field_frame_builder_test.cc
+  double_pair_test.cc
   command_validation_test.cc
   shm_cleanup_test.cc
   worker_pool_test.cc

@@ -10,6 +10,7 @@
 #include "model/verify.hh"
 #include "model/continuum/level_set.hh"
 #include "model/continuum/transport.hh"
+#include "model/double_pair.hh"
 
 namespace granflow {
 
@@ -232,6 +233,16 @@ void ContinuumSolver::update_time_step(bool forced) {
 
 // ---------------------------------------------------------------- phases
 
+template <class Task>
+void ContinuumSolver::for_cell_blocks(const Task& task) {
+  // Every cell computes alone: one range on this thread, or fixed blocks on the pool.
+  if (!pool_) {
+    task(size_t(0), grid_.cells());
+    return;
+  }
+  for_ranges(pool_, grid_.cells(), kCellBlock, task);
+}
+
 void ContinuumSolver::update_velocity(bool frozen) {
   const Grid& g = grid_;
   const double dt = state_.dt, volume = g.cell_volume(), gravity = scene_.physics.gravity;
@@ -424,44 +435,103 @@ void ContinuumSolver::trial_stress(bool frozen) {
   mark_stress_cells();
   if (!frozen) {
     cell_velocities(g, state_.velocity, cell_velocity_);
-    advect_upwind(g, cell_velocity_, dt, 6, state_.stress, &stress_cell_, advect_scratch_);
+    advect_upwind(g, cell_velocity_, dt, 6, state_.stress, &stress_cell_, stress_before_advection_);
   }
   rotated_.resize(g.cells());
   trial_.resize(g.cells());
   trial_rate_.resize(g.cells());
-  trial_material_.assign(g.cells(), 0);
+  trial_material_.resize(g.cells());
   if (nonlocal_) {
-    g_loc_.assign(g.cells(), 0.0);
-    inv_xi2_.assign(g.cells(), 0.0);
+    g_loc_.resize(g.cells());
+    inv_xi2_.resize(g.cells());
   }
+  // The shear rate of L feeds only the rate-dependent local law (mu(I)).
+  const bool rate_dependent = !nonlocal_ && scene_.yield.rate_dependent;
+  // Cells are taken two at a time, one per lane of a DoublePair (a lone last
+  // cell fills both lanes): each lane does its own cell's scalar arithmetic,
+  // and the divider and the square root take both lanes at once. Three loops
+  // over the pairs, so that each one's chain of dependent operations is short
+  // enough for the processor to overlap the pairs: the velocity gradient with
+  // its rotation Q and strain rate D (most divisions), the trial from them (the
+  // products), and the local fluidity (square roots and divisions).
+  auto rotations = [&](const CellAt& cell0, const CellAt& cell1, DoublePair Q[9], DoublePair D[6]) {
+    double L0[9], L1[9];
+    if (g.ny == 1) {
+      plane_velocity_gradient(g, state_.velocity, cell0.i, cell0.k, L0);
+      plane_velocity_gradient(g, state_.velocity, cell1.i, cell1.k, L1);
+    } else {
+      velocity_gradient(g, state_.velocity, cell0.i, cell0.j, cell0.k, L0);
+      velocity_gradient(g, state_.velocity, cell1.i, cell1.j, cell1.k, L1);
+    }
+    DoublePair L[9];
+    for (int q = 0; q < 9; ++q) L[q] = make_pair_of(L0[q], L1[q]);
+    rotation_and_strain_rate_of(L, dt, Q, D);
+    trial_rate_[cell0.c] = rate_dependent ? shear_rate(L0) : 0.0;
+    trial_rate_[cell1.c] = rate_dependent ? shear_rate(L1) : 0.0;
+  };
+  auto elastic_trials = [&](size_t c0, size_t c1, const DoublePair Q[9], const DoublePair D[6]) {
+    DoublePair old[6], rotated[6], trial[6];
+    for (int q = 0; q < 6; ++q) old[q] = make_pair_of(state_.stress[6 * c0 + q], state_.stress[6 * c1 + q]);
+    elastic_trial_of(old, Q, D, dt, moduli_, rotated, trial);
+    for (int q = 0; q < 6; ++q) {
+      rotated_[c0][q] = rotated[q][0];
+      rotated_[c1][q] = rotated[q][1];
+      trial_[c0][q] = trial[q][0];
+      trial_[c1][q] = trial[q][1];
+    }
+    const DoublePair p = pressure_of(trial);
+    trial_material_[c0] = p[0] > 0.0;
+    trial_material_[c1] = p[1] > 0.0;
+  };
+  auto local_fluidities = [&](size_t c0, size_t c1) {
+    DoublePair trial[6];
+    for (int q = 0; q < 6; ++q) trial[q] = make_pair_of(trial_[c0][q], trial_[c1][q]);
+    // mu_s is the yield law's mu_y(phi): the packing the particles feed back sets it.
+    const DoublePair p = pressure_of(trial);
+    const DoublePair mu_s = make_pair_of(yield_.mu_y(state_.phi[c0]), yield_.mu_y(state_.phi[c1]));
+    const LocalFluidityOf<DoublePair> local =
+        local_fluidity(scene_.nonlocal, shear_stress_of(trial) / p, mu_s, p, moduli_.shear, dt);
+    g_loc_[c0] = local.g_loc[0];
+    g_loc_[c1] = local.g_loc[1];
+    inv_xi2_[c0] = local.inv_xi2[0];
+    inv_xi2_[c1] = local.inv_xi2[1];
+  };
+  cell_list_.resize(g.cells());
+  rotation_pairs_.resize(15 * (g.cells() / 2 + 1));
   for_cell_blocks([&](size_t first, size_t end) {
+    // The block's cells carrying stress, with their (i, j, k), in its own slots
+    // of cell_list_; pair t / 2 is (t, t + 1), or (t, t) for a lone last cell.
+    CellAt* cells = &cell_list_[first];
+    size_t count = 0;
+    int i, j, k;
+    g.cell_ijk(first, i, j, k);
     for (size_t c = first; c < end; ++c) {
-      if (!stress_cell_[c]) continue;
-      int i, j, k;
-      g.cell_ijk(c, i, j, k);
-      double L[9];
-      velocity_gradient(g, state_.velocity, i, j, k, L);
-      SymTensor old;
-      std::copy_n(&state_.stress[6 * c], 6, old.begin());
-      const ElasticTrial e = elastic_trial(old, L, dt, moduli_);
-      rotated_[c] = e.rotated;
-      trial_[c] = e.trial;
-      trial_rate_[c] = e.shear_rate;
-      const double p = pressure(e.trial);
-      trial_material_[c] = p > 0.0;
-      if (nonlocal_ && p > 0.0) {
-        // mu_s is the yield law's mu_y(phi): the packing the particles feed back sets it.
-        const LocalFluidity local = local_fluidity(scene_.nonlocal, shear_stress(e.trial) / p,
-                                                   yield_.mu_y(state_.phi[c]), p, moduli_.shear, dt);
-        g_loc_[c] = local.g_loc;
-        inv_xi2_[c] = local.inv_xi2;
+      trial_material_[c] = 0;
+      if (stress_cell_[c]) cells[count++] = {c, i, j, k};
+      if (++i == g.nx) {
+        i = 0;
+        if (++j == g.ny) {
+          j = 0;
+          ++k;
+        }
       }
     }
+    auto second = [&](size_t t) { return t + 1 < count ? t + 1 : t; };
+    DoublePair* QD = &rotation_pairs_[15 * (first / 2)];  // Q, D of pair t / 2 (the block's slots: first is even)
+    for (size_t t = 0; t < count; t += 2)
+      rotations(cells[t], cells[second(t)], &QD[15 * (t / 2)], &QD[15 * (t / 2) + 9]);
+    for (size_t t = 0; t < count; t += 2)
+      elastic_trials(cells[t].c, cells[second(t)].c, &QD[15 * (t / 2)], &QD[15 * (t / 2) + 9]);
+    if (!nonlocal_) return;
+    // The local fluidity of the cells with trial p > 0 (the fluidity's domain).
+    count = 0;
+    for (size_t c = first; c < end; ++c) {
+      g_loc_[c] = 0.0;
+      inv_xi2_[c] = 0.0;
+      if (trial_material_[c]) cells[count++].c = c;
+    }
+    for (size_t t = 0; t < count; t += 2) local_fluidities(cells[t].c, cells[second(t)].c);
   });
-}
-
-void ContinuumSolver::for_cell_blocks(const std::function<void(size_t, size_t)>& task) {
-  for_ranges(pool_, grid_.cells(), kCellBlock, task);
 }
 
 void ContinuumSolver::update_fluidity() {
@@ -515,11 +585,11 @@ void ContinuumSolver::plastic_update() {
 void ContinuumSolver::transport() {
   const Grid& g = grid_;
   const double dt = state_.dt;
-  level_set_before_ = state_.level_set;
   fill_before_ = state_.fill;
   plate_before_ = solid_fraction_;
-  // The surface and the plate move first; phi then follows the solid volume.
-  advect_upwind(g, cell_velocity_, dt, 1, state_.level_set, nullptr, advect_scratch_);
+  // The surface and the plate move first (level_set_before_ gets the old level
+  // set); phi then follows the solid volume.
+  advect_upwind(g, cell_velocity_, dt, 1, state_.level_set, nullptr, level_set_before_);
   if ((state_.step + 1) % scene_.numerics.reinit_every == 0) reinitialize_level_set(g, state_.level_set);
   update_solid_fraction();
   recompute_fill();

@@ -11,7 +11,6 @@
 // set), checks; each a named, timed phase.
 #pragma once
 
-#include <functional>
 #include <limits>
 #include <string>
 #include <vector>
@@ -184,8 +183,10 @@ class ContinuumSolver {
   /// uniform strain rate) are untouched; wall nodes are left to their constraint.
   void damp_hourglass();
 
-  /// task(first, end) over blocks of kCellBlock cells, on pool_.
-  void for_cell_blocks(const std::function<void(size_t, size_t)>& task);
+  /// task(first, end) over the cells: blocks of kCellBlock cells on pool_, or
+  /// all cells in one call on this thread (no pool), so the loop inlines.
+  template <class Task>
+  void for_cell_blocks(const Task& task);
 
   Scene scene_;
   Grid grid_;
@@ -204,7 +205,7 @@ class ContinuumSolver {
   std::vector<double> hourglass_scratch_;  ///< hourglass velocity defect times mass, 3 per node
   std::vector<char> constrained_;          ///< per node: carries a wall constraint (damp_hourglass)
   std::vector<char> has_mass_, next_has_mass_;  ///< per node: holds mass or a velocity extended into it
-  std::vector<double> advect_scratch_;     ///< the old field of advect_upwind
+  std::vector<double> stress_before_advection_;  ///< advect_upwind's old stress, 6 per cell
   std::vector<double> level_set_before_, fill_before_, plate_before_;  ///< per cell, before transport()
   PhiTransportScratch phi_scratch_;
   bool nonlocal_ = false;              ///< material.rheology == "nonlocal"
@@ -214,8 +215,15 @@ class ContinuumSolver {
   // Scratch of one stress update, per cell (trial_stress -> plastic_update):
   std::vector<SymTensor> rotated_;  ///< old stress after the objective rotation, m g / d^2
   std::vector<SymTensor> trial_;    ///< elastic trial stress, m g / d^2
-  std::vector<double> trial_rate_;     ///< shear rate gamma_dot of the cell's L, 1/tau (mu(I))
+  std::vector<double> trial_rate_;     ///< shear rate gamma_dot of the cell's L, 1/tau (the mu(I) local law; else 0)
   std::vector<char> trial_material_;   ///< carries stress with trial p > 0 (nonlocal: the fluidity domain)
+  /// A cell and its (i, j, k).
+  struct CellAt {
+    size_t c;
+    int i, j, k;
+  };
+  std::vector<CellAt> cell_list_;      ///< cells listed by a loop, each block of for_cell_blocks in its own slots
+  std::vector<DoublePair> rotation_pairs_;  ///< Q (9) and D (6) of pairs of cells, 15 per pair (trial_stress)
   std::vector<double> g_loc_;          ///< local fluidity, 1/tau (nonlocal)
   std::vector<double> inv_xi2_;        ///< 1 / xi^2, 1/d^2 (nonlocal)
   FluiditySolveReport fluidity_report_;  ///< the last fluidity solve

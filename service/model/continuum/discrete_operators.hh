@@ -20,6 +20,7 @@
 #include <array>
 #include <vector>
 
+#include "model/double_pair.hh"
 #include "model/grid.hh"
 
 namespace granflow {
@@ -46,6 +47,9 @@ Eigen::Matrix3d velocity_gradient(const Grid& g, const std::vector<double>& velo
 /// Velocity gradient at the centre of cell (i, j, k), row-major: L[3 a + b] =
 /// du_a/dx_b, 1/tau (the same sums as the Eigen form, in the same order).
 void velocity_gradient(const Grid& g, const std::vector<double>& velocity, int i, int j, int k, double L[9]);
+
+/// The same for cell (i, 0, k) of a one-layer grid (ny = 1): du/dy = 0.
+void plane_velocity_gradient(const Grid& g, const std::vector<double>& velocity, int i, int k, double L[9]);
 
 /// Velocity at the centre of cell (i, j, k): mean of the corner nodes.
 Eigen::Vector3d cell_centre_velocity(const Grid& g, const std::vector<double>& velocity, int i, int j, int k);
@@ -105,20 +109,27 @@ inline Eigen::Matrix3d velocity_gradient(const Grid& g, const std::vector<double
   return velocity_gradient(g, gather_corners(g, velocity, i, j, k));
 }
 
+inline void plane_velocity_gradient(const Grid& g, const std::vector<double>& velocity, int i, int k, double L[9]) {
+  // du/dx = sum over the 4 nodes of (2a-1) u / (2h) (each node is a y-pair of
+  // corners of weight 1/(4h)), du/dz likewise, du/dy = 0 exactly. The x and z
+  // derivatives of each component are divided as a pair (double_pair.hh).
+  const auto n = plane_corners(g, i, k);
+  const double w = 2.0 * g.h;
+  const DoublePair width = make_pair_of(w, w);
+#pragma GCC unroll 3
+  for (int a = 0; a < 3; ++a) {
+    const double u00 = velocity[3 * n[0] + a], u10 = velocity[3 * n[1] + a];
+    const double u01 = velocity[3 * n[2] + a], u11 = velocity[3 * n[3] + a];
+    const DoublePair d = make_pair_of((u10 - u00) + (u11 - u01), (u01 - u00) + (u11 - u10)) / width;
+    L[3 * a] = d[0];
+    L[3 * a + 1] = 0.0;
+    L[3 * a + 2] = d[1];
+  }
+}
+
 inline void velocity_gradient(const Grid& g, const std::vector<double>& velocity, int i, int j, int k, double L[9]) {
   if (g.ny == 1) {
-    // Plane: du/dx = sum over the 4 nodes of (2a-1) u / (2h) (each node is a
-    // y-pair of corners of weight 1/(4h)), du/dz likewise, du/dy = 0 exactly.
-    const auto n = plane_corners(g, i, k);
-    const double w = 2.0 * g.h;
-#pragma GCC unroll 3
-    for (int a = 0; a < 3; ++a) {
-      const double u00 = velocity[3 * n[0] + a], u10 = velocity[3 * n[1] + a];
-      const double u01 = velocity[3 * n[2] + a], u11 = velocity[3 * n[3] + a];
-      L[3 * a] = ((u10 - u00) + (u11 - u01)) / w;
-      L[3 * a + 1] = 0.0;
-      L[3 * a + 2] = ((u01 - u00) + (u11 - u10)) / w;
-    }
+    plane_velocity_gradient(g, velocity, i, k, L);
     return;
   }
   const auto n = cell_corners(g, i, j, k);

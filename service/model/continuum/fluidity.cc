@@ -7,32 +7,6 @@
 
 namespace granflow {
 
-LocalFluidity local_fluidity(const NonlocalParams& law, double mu_trial, double mu_s, double pressure,
-                             double shear_modulus, double dt) {
-  LocalFluidity out;
-  out.mu = mu_trial;
-  // Grain diameter d = 1 and rho_s = 6/pi (DEM units): sqrt(p / (rho_s d^2)) is the inertial rate.
-  const double inertial_rate = std::sqrt(pressure / kSolidDensity);
-  if (mu_trial > mu_s) {
-    const double c = shear_modulus * dt * inertial_rate / (law.b * pressure);
-    if (law.delta_mu <= 0) {
-      out.mu = (mu_trial + c * mu_s) / (1.0 + c);
-      out.g_loc = inertial_rate * (out.mu - mu_s) / (law.b * out.mu);
-    } else {
-      // Saturating law: x = mu - mu_s solves x = t - c D x / (D - x) (t = mu_tr - mu_s,
-      // D = delta_mu), i.e. x^2 - (t + D (1 + c)) x + t D = 0; its smaller root
-      // lies in (0, min(t, D)), taken in the form that does not cancel.
-      const double t = mu_trial - mu_s, D = law.delta_mu, sum = t + D * (1.0 + c);
-      const double x = 2.0 * t * D / (sum + std::sqrt(std::max(sum * sum - 4.0 * t * D, 0.0)));
-      out.mu = mu_s + x;
-      // D - x > 0 for c > 0 (the root lies below D); kept off 0 for a vanishing step.
-      out.g_loc = inertial_rate * (D / law.b) * x / (std::max(D - x, 1e-12 * D) * out.mu);
-    }
-  }
-  out.inv_xi2 = std::max(std::abs(out.mu - mu_s) / (law.a * law.a), 1.0 / (law.xi_max * law.xi_max));
-  return out;
-}
-
 double FluiditySolver::apply(const std::vector<double>& x_vector, std::vector<double>& y_vector) const {
   const size_t n = cell_.size();
   const double *x = x_vector.data(), *inv_xi2 = inv_xi2_.data(), *weight = weight_.data();

@@ -22,19 +22,25 @@
 // last step's g, serially in a fixed order (same bits every run).
 #pragma once
 
+#include <algorithm>
+#include <cmath>
 #include <vector>
 
+#include "model/double_pair.hh"
 #include "model/grid.hh"
 #include "model/scene.hh"
 
 namespace granflow {
 
-/// The local part of the nonlocal update at one cell, from the elastic trial.
-struct LocalFluidity {
-  double mu = 0;      ///< friction after the implicit local update, tau_bar / p
-  double g_loc = 0;   ///< local fluidity at that friction, 1/tau
-  double inv_xi2 = 0; ///< 1 / xi^2 at that friction, 1/d^2 (at least 1 / xi_max^2)
+/// The local part of the nonlocal update at one cell, from the elastic trial
+/// (Real = double; DoublePair: two cells, one per lane, double_pair.hh).
+template <class Real>
+struct LocalFluidityOf {
+  Real mu{};       ///< friction after the implicit local update, tau_bar / p
+  Real g_loc{};    ///< local fluidity at that friction, 1/tau
+  Real inv_xi2{};  ///< 1 / xi^2 at that friction, 1/d^2 (at least 1 / xi_max^2)
 };
+using LocalFluidity = LocalFluidityOf<double>;
 
 /// The implicit local update (xi -> 0): tau = tau_tr - G dt g_loc(mu) mu with
 /// mu = tau / p, solved for mu; linear in mu since g_loc mu is:
@@ -42,9 +48,11 @@ struct LocalFluidity {
 /// mu = mu_tr below mu_s. With law.delta_mu > 0 the saturating law (scene.hh),
 /// g_loc = sqrt(p / rho_s) (D / b) (mu - mu_s) / ((D - mu + mu_s) mu), D = delta_mu,
 /// and mu - mu_s the smaller root of a quadratic, below D. Then g_loc(mu) and
-/// xi(mu). p > 0, in m g / d^2.
-LocalFluidity local_fluidity(const NonlocalParams& law, double mu_trial, double mu_s, double pressure,
-                             double shear_modulus, double dt);
+/// xi(mu). p > 0, in m g / d^2. On a DoublePair each lane is its cell's scalar
+/// update (a lane below mu_s takes mu_tr and g_loc = 0, whatever the other does).
+template <class Real>
+LocalFluidityOf<Real> local_fluidity(const NonlocalParams& law, Real mu_trial, Real mu_s, Real pressure,
+                                     double shear_modulus, double dt);
 
 /// Outcome of one fluidity solve.
 struct FluiditySolveReport {
@@ -96,5 +104,39 @@ class FluiditySolver {
 FluiditySolveReport solve_fluidity(const Grid& grid, const std::vector<char>& material,
                                    const std::vector<double>& g_loc, const std::vector<double>& inv_xi2,
                                    double tolerance, int max_iterations, std::vector<double>& fluidity);
+
+// ---- definitions: inline, local_fluidity runs once per cell per step ----
+
+template <class Real>
+inline LocalFluidityOf<Real> local_fluidity(const NonlocalParams& law, Real mu_trial, Real mu_s, Real pressure,
+                                            double shear_modulus, double dt) {
+  LocalFluidityOf<Real> out;
+  out.mu = mu_trial;
+  const auto flowing = mu_trial > mu_s;  // a bool, or a LaneMask
+  if (any_lane(flowing)) {
+    // Grain diameter d = 1 and rho_s = 6/pi (DEM units): sqrt(p / (rho_s d^2)) is the inertial rate.
+    const Real inertial_rate = sqrt_of(pressure / kSolidDensity);
+    const Real c = shear_modulus * dt * inertial_rate / (law.b * pressure);
+    Real mu, g_loc;
+    if (law.delta_mu <= 0) {
+      mu = (mu_trial + c * mu_s) / (1.0 + c);
+      g_loc = inertial_rate * (mu - mu_s) / (law.b * mu);
+    } else {
+      // Saturating law: x = mu - mu_s solves x = t - c D x / (D - x) (t = mu_tr - mu_s,
+      // D = delta_mu), i.e. x^2 - (t + D (1 + c)) x + t D = 0; its smaller root
+      // lies in (0, min(t, D)), taken in the form that does not cancel.
+      const double D = law.delta_mu;
+      const Real t = mu_trial - mu_s, sum = t + D * (1.0 + c);
+      const Real x = 2.0 * t * D / (sum + sqrt_of(max_of(sum * sum - 4.0 * t * D, splat<Real>(0.0))));
+      mu = mu_s + x;
+      // D - x > 0 for c > 0 (the root lies below D); kept off 0 for a vanishing step.
+      g_loc = inertial_rate * (D / law.b) * x / (max_of(D - x, splat<Real>(1e-12 * D)) * mu);
+    }
+    out.mu = flowing ? mu : out.mu;
+    out.g_loc = flowing ? g_loc : out.g_loc;
+  }
+  out.inv_xi2 = max_of(abs_of(out.mu - mu_s) / (law.a * law.a), splat<Real>(1.0 / (law.xi_max * law.xi_max)));
+  return out;
+}
 
 }  // namespace granflow

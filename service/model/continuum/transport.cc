@@ -4,6 +4,7 @@
 #include <type_traits>
 
 #include "model/continuum/discrete_operators.hh"
+#include "model/double_pair.hh"
 
 namespace granflow {
 
@@ -15,14 +16,15 @@ std::vector<double> cell_velocities(const Grid& g, const std::vector<double>& no
 
 void cell_velocities(const Grid& g, const std::vector<double>& node_velocity, std::vector<double>& out) {
   out.resize(3 * g.cells());
-  if (g.ny == 1) {  // plane: the mean of the 4 nodes, each a y-pair of corners
+  if (g.ny == 1) {  // plane: the mean of the 4 nodes, each a y-pair of corners (x and y as a pair)
+    const double* v = node_velocity.data();
     for (int k = 0; k < g.nz; ++k)
       for (int i = 0; i < g.nx; ++i) {
         const auto n = plane_corners(g, i, k);
         double* u = &out[3 * g.cell(i, 0, k)];
-        for (int q = 0; q < 3; ++q)
-          u[q] = 0.25 * ((node_velocity[3 * n[0] + q] + node_velocity[3 * n[1] + q]) +
-                         (node_velocity[3 * n[2] + q] + node_velocity[3 * n[3] + q]));
+        store_pair(u, 0.25 * ((load_pair(&v[3 * n[0]]) + load_pair(&v[3 * n[1]])) +
+                              (load_pair(&v[3 * n[2]]) + load_pair(&v[3 * n[3]]))));
+        u[2] = 0.25 * ((v[3 * n[0] + 2] + v[3 * n[1] + 2]) + (v[3 * n[2] + 2] + v[3 * n[3] + 2]));
       }
     return;
   }
@@ -39,10 +41,13 @@ void cell_velocities(const Grid& g, const std::vector<double>& node_velocity, st
 
 void advect_upwind(const Grid& g, const std::vector<double>& cell_velocity, double dt, int components,
                    std::vector<double>& field, const std::vector<char>* active_cells, std::vector<double>& old) {
-  old = field;
+  // The old field moves to `old` and `field` is written anew, every cell (no copy of the whole field).
+  old.swap(field);
+  field.resize(old.size());
   const int n = components;
   const char* active = active_cells ? active_cells->data() : nullptr;
   auto is_active = [active](size_t c) { return !active || active[c]; };
+  const DoublePair spacing_xz = make_pair_of(g.h, g.h);
   for (int k = 0; k < g.nz; ++k)
     for (int j = 0; j < g.ny; ++j) {
       const size_t row = g.cell(0, j, k);
@@ -50,20 +55,26 @@ void advect_upwind(const Grid& g, const std::vector<double>& cell_velocity, doub
       const size_t y_minus = g.cell(0, g.wrap_y(j - 1), k), y_plus = g.cell(0, g.wrap_y(j + 1), k);
       for (int i = 0; i < g.nx; ++i) {
         const size_t c = row + i;
-        if (!is_active(c)) continue;
+        if (!is_active(c)) {
+          std::copy_n(&old[n * c], n, &field[n * c]);
+          continue;
+        }
         // Upwind neighbour along each axis, or the cell itself where there is none.
         auto take = [&](bool inside, size_t m) { return inside && is_active(m) ? m : c; };
         const double ux = cell_velocity[3 * c], uy = cell_velocity[3 * c + 1], uz = cell_velocity[3 * c + 2];
         const size_t mx = ux > 0 ? take(i > 0, c - 1) : take(i + 1 < g.nx, c + 1);
         const size_t mz = uz > 0 ? take(k > 0, c - size_t(g.nx) * g.ny) : take(k + 1 < g.nz, c + size_t(g.nx) * g.ny);
         const size_t my = g.ny > 1 ? (uy > 0 ? take(true, y_minus + i) : take(true, y_plus + i)) : c;
+        const double speed_x = std::abs(ux), speed_y = std::abs(uy), speed_z = std::abs(uz);
         auto update = [&](auto with_y) {
           for (int q = 0; q < n; ++q) {
             const double v = old[n * c + q];
-            // u dq/dx upwind = |u| (q_c - q_upwind) / h
-            double rate = std::abs(ux) * (v - old[n * mx + q]) / g.h;
-            if constexpr (with_y) rate += std::abs(uy) * (v - old[n * my + q]) / g.hy;
-            rate += std::abs(uz) * (v - old[n * mz + q]) / g.h;
+            // u dq/dx upwind = |u| (q_c - q_upwind) / h, the x and z terms divided as a pair.
+            const DoublePair xz =
+                make_pair_of(speed_x * (v - old[n * mx + q]), speed_z * (v - old[n * mz + q])) / spacing_xz;
+            double rate = xz[0];
+            if constexpr (with_y) rate += speed_y * (v - old[n * my + q]) / g.hy;
+            rate += xz[1];
             field[n * c + q] = v - dt * rate;
           }
         };

@@ -19,10 +19,11 @@ std::vector<double> cell_velocities(const Grid& g, const std::vector<double>& no
 void cell_velocities(const Grid& g, const std::vector<double>& node_velocity, std::vector<double>& out);
 
 /// Upwind advection of a cell field with `components` values per cell over dt,
-/// using the old field (copied into `old`, the caller's scratch) for the
-/// differences. Only cells where active[c] != 0 change (every cell when
-/// `active` is null); a neighbour that is outside the grid or not active
-/// counts as equal to the cell (no gradient across it).
+/// using the old field for the differences: on return `old` (the caller's
+/// scratch, swapped with `field`) holds the field before the step. Only cells
+/// where active[c] != 0 change (every cell when `active` is null); a neighbour
+/// that is outside the grid or not active counts as equal to the cell (no
+/// gradient across it).
 void advect_upwind(const Grid& g, const std::vector<double>& cell_velocity, double dt, int components,
                    std::vector<double>& field, const std::vector<char>* active, std::vector<double>& old);
 

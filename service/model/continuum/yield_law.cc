@@ -12,22 +12,6 @@ double shear_stress(const Eigen::Matrix3d& sigma) {
   return std::sqrt(0.5 * s.cwiseProduct(s).sum());
 }
 
-double pressure(const SymTensor& s) { return -(s[0] + s[1] + s[2]) / 3.0; }
-
-double shear_stress(const SymTensor& s) {
-  const double p = pressure(s), d0 = s[0] + p, d1 = s[1] + p, d2 = s[2] + p;
-  return std::sqrt(0.5 * (d0 * d0 + d1 * d1 + d2 * d2 + 2.0 * (s[3] * s[3] + s[4] * s[4] + s[5] * s[5])));
-}
-
-void scale_deviator(SymTensor& sigma, double p, double scale) {
-  for (int q = 0; q < 3; ++q) sigma[q] = (sigma[q] + p) * scale - p;
-  for (int q = 3; q < 6; ++q) sigma[q] *= scale;
-}
-
-double YieldLaw::mu_y(double phi) const {
-  return std::clamp(params_.mu_0 + params_.beta * (phi - params_.phi_0), params_.mu_min, params_.mu_max);
-}
-
 double YieldLaw::mu(double phi, double shear_rate, double p) const {
   const double base = mu_y(phi);
   if (!params_.rate_dependent || shear_rate <= 0.0 || p <= 0.0) return base;

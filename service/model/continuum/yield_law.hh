@@ -9,8 +9,11 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <algorithm>
+#include <cmath>
 
 #include "model/continuum/stress_update.hh"
+#include "model/double_pair.hh"
 #include "model/scene.hh"
 
 namespace granflow {
@@ -51,8 +54,39 @@ double shear_stress(const Eigen::Matrix3d& sigma);
 /// p and tau_bar of symmetric components (xx yy zz yz xz xy).
 double pressure(const SymTensor& sigma);
 double shear_stress(const SymTensor& sigma);
+/// The same on any number type Real (double, or DoublePair for two cells at
+/// once: double_pair.hh), s the 6 components.
+template <class Real>
+Real pressure_of(const Real s[6]);
+template <class Real>
+Real shear_stress_of(const Real s[6]);
 /// The deviator of sigma scaled by `scale`, its pressure p = pressure(sigma)
 /// kept: sigma -> scale (sigma + p I) - p I (a radial return, the fluidity's update).
 void scale_deviator(SymTensor& sigma, double p, double scale);
+
+// ---- definitions: inline, these run once per cell per step ----
+
+inline double YieldLaw::mu_y(double phi) const {
+  return std::clamp(params_.mu_0 + params_.beta * (phi - params_.phi_0), params_.mu_min, params_.mu_max);
+}
+
+template <class Real>
+inline Real pressure_of(const Real s[6]) {
+  return -(s[0] + s[1] + s[2]) / 3.0;
+}
+
+template <class Real>
+inline Real shear_stress_of(const Real s[6]) {
+  const Real p = pressure_of(s), d0 = s[0] + p, d1 = s[1] + p, d2 = s[2] + p;
+  return sqrt_of(0.5 * (d0 * d0 + d1 * d1 + d2 * d2 + 2.0 * (s[3] * s[3] + s[4] * s[4] + s[5] * s[5])));
+}
+
+inline double pressure(const SymTensor& s) { return pressure_of(s.data()); }
+inline double shear_stress(const SymTensor& s) { return shear_stress_of(s.data()); }
+
+inline void scale_deviator(SymTensor& sigma, double p, double scale) {
+  for (int q = 0; q < 3; ++q) sigma[q] = (sigma[q] + p) * scale - p;
+  for (int q = 3; q < 6; ++q) sigma[q] *= scale;
+}
 
 }  // namespace granflow
