@@ -116,24 +116,66 @@ bool Boundaries::is_constrained(const ContinuumState& state, int i, int k) const
   return false;
 }
 
+const Boundaries::Columns& Boundaries::columns(const ContinuumState& state) const {
+  Columns& cols = columns_;
+  if (cols.valid && cols.orifice_open == state.orifice_open && cols.orifice_width == state.orifice_width &&
+      cols.plate_height == state.plate_height)
+    return cols;
+  cols.valid = true;
+  cols.constrained_valid = false;
+  cols.orifice_open = state.orifice_open;
+  cols.orifice_width = state.orifice_width;
+  cols.plate_height = state.plate_height;
+  cols.node_open.resize(grid_.nx + 1);
+  cols.base_closed.resize(grid_.nx + 1);
+  cols.outflow_cap.resize(grid_.nx + 1);
+  cols.plate_cover.resize(grid_.nx + 1);
+  for (int i = 0; i <= grid_.nx; ++i) {
+    cols.node_open[i] = node_open_fraction(state, i);
+    cols.base_closed[i] = 1.0 - cols.node_open[i];
+    const bool uncapped = !orifice_.exit_cap && state.orifice_open;
+    cols.outflow_cap[i] = cols.base_closed[i] >= 1.0 ? 0.0
+                          : uncapped                  ? std::numeric_limits<double>::infinity()
+                                                      : node_outflow_cap(state, i);
+    const double x = grid_.node_x(i);
+    cols.plate_cover[i] = plate_coverage(std::max(0.0, x - 0.5 * grid_.h), std::min(grid_.width(), x + 0.5 * grid_.h));
+  }
+  return cols;
+}
+
+const std::vector<char>& Boundaries::constrained_nodes(const ContinuumState& state) const {
+  // is_constrained below, with the base's open fractions and the plate's cover from columns().
+  const Columns& cols = columns(state);
+  if (cols.constrained_valid) return cols.constrained;
+  std::vector<char>& constrained = columns_.constrained;
+  constrained.resize(grid_.nodes());
+  for (int k = 0; k <= grid_.nz; ++k) {
+    const bool below_plate = has_plate() && grid_.node_z(k) <= state.plate_height + 1e-9 * grid_.h;
+    for (int i = 0; i <= grid_.nx; ++i) {
+      const bool wall = i == 0 || i == grid_.nx;
+      const bool base = k == 0 && cols.node_open[i] < 1.0;
+      const char mark = wall || base || (below_plate && cols.plate_cover[i] > 0);
+      for (int j = 0; j < grid_.ny; ++j) constrained[grid_.node(i, j, k)] = mark;
+    }
+  }
+  columns_.constrained_valid = true;
+  return constrained;
+}
+
 void Boundaries::constrain(ContinuumState& state) const {
   const Eigen::Vector3d out_left(-1, 0, 0), out_right(1, 0, 0), out_down(0, 0, -1);
   const Eigen::Vector3d at_rest = Eigen::Vector3d::Zero();
   const Eigen::Vector3d plate_velocity(0, 0, state.push_speed);
-  std::vector<double> base_closed(grid_.nx + 1), outflow_cap(grid_.nx + 1), plate_cover(grid_.nx + 1);
-  for (int i = 0; i <= grid_.nx; ++i) {
-    base_closed[i] = 1.0 - node_open_fraction(state, i);
-    const bool uncapped = !orifice_.exit_cap && state.orifice_open;
-    outflow_cap[i] = base_closed[i] >= 1.0 ? 0.0
-                     : uncapped             ? std::numeric_limits<double>::infinity()
-                                            : node_outflow_cap(state, i);
-    const double x = grid_.node_x(i);
-    plate_cover[i] = plate_coverage(std::max(0.0, x - 0.5 * grid_.h), std::min(grid_.width(), x + 0.5 * grid_.h));
-  }
+  const Columns& cols = columns(state);
+  const std::vector<double>& base_closed = cols.base_closed;
+  const std::vector<double>& outflow_cap = cols.outflow_cap;
+  const std::vector<double>& plate_cover = cols.plate_cover;
   const double plate_tolerance = 1e-9 * grid_.h;
   for (int k = 0; k <= grid_.nz; ++k)
     for (int j = 0; j < grid_.ny; ++j)
       for (int i = 0; i <= grid_.nx; ++i) {
+        // No wall, base or plate at this node: nothing below changes it.
+        if (i > 0 && i < grid_.nx && k > 0 && !(plate_cover[i] > 0 && state.plate_height > 0)) continue;
         double* v = &state.velocity[3 * grid_.node(i, j, k)];
         Eigen::Vector3d u(v[0], v[1], v[2]);
         if (i == 0) apply_wall(u, out_left, at_rest, 1.0, walls_.mu);

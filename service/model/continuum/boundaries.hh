@@ -45,6 +45,9 @@ class Boundaries {
 
   /// True when node (i, k) carries any wall constraint (its force includes a reaction).
   bool is_constrained(const ContinuumState& state, int i, int k) const;
+  /// Per node n = (i, j, k): is_constrained(state, i, k). Kept until the
+  /// orifice state or the plate height changes.
+  const std::vector<char>& constrained_nodes(const ContinuumState& state) const;
 
  private:
   /// One wall on one node: normal n (unit, pointing out of the material into
@@ -62,6 +65,23 @@ class Boundaries {
   static void apply_wall(Eigen::Vector3d& u, const Eigen::Vector3d& n, const Eigen::Vector3d& w, double s,
                          double mu);
 
+  /// What the constraints of each node column i need from the base and the
+  /// plate: a function of the orifice state and the plate height only, so
+  /// recomputed when one of them changes (columns()).
+  struct Columns {
+    bool valid = false;
+    bool orifice_open = false;
+    double orifice_width = 0, plate_height = 0;  ///< the state they were computed for
+    std::vector<double> node_open;     ///< node_open_fraction(i), 0..1
+    std::vector<double> base_closed;   ///< 1 - node_open
+    std::vector<double> outflow_cap;   ///< largest downward speed over the slot, sqrt(g d)
+    std::vector<double> plate_cover;   ///< plate coverage of the node's half-cells, 0..1
+    std::vector<char> constrained;     ///< per node: is_constrained (filled by constrained_nodes())
+    bool constrained_valid = false;    ///< constrained is filled for this state
+  };
+  const Columns& columns(const ContinuumState& state) const;
+
+  mutable Columns columns_;  ///< the cache of columns()
   Grid grid_;
   OrificeParams orifice_;
   PushParams push_;

@@ -53,25 +53,22 @@ std::string cell_name(const Grid& g, size_t c) {
   return s.str();
 }
 
-/// Hourglass defect of plane cell (i, 0, k) (ny = 1) added to `delta`: each
-/// of its 4 nodes (a y-pair of corners, weight `weight` = 2 shares) takes
+/// Hourglass mode of plane cell (i, 0, k) (ny = 1) times `weight`: each of
+/// its 4 nodes (a y-pair of corners, weight `weight` = 2 shares) takes
 /// weight (u - u_linear), u_linear = mean + L (x - x_c) the cell's linear
 /// field from the 4-node mean and the x-z gradient (du/dy = 0). On 4 nodes
 /// that residual is the one hourglass mode: +-H with
 ///   H = (u00 - u10 - u01 + u11) / 4,  sign (+, -, -, +) at nodes 00, 10, 01, 11
 /// (e.g. u00 - mean + (h/2) du/dx + (h/2) du/dz = H), damp_hourglass's 8-corner sum folded.
-void plane_hourglass_defect(const Grid& g, const std::vector<double>& velocity, int i, int k, double weight,
-                            std::vector<double>& delta) {
+/// `mode` gets weight H per velocity component; plane corner n takes +mode (n = 0, 3) or -mode (n = 1, 2).
+void plane_hourglass_mode(const Grid& g, const std::vector<double>& velocity, int i, int k, double weight,
+                          double mode[3]) {
   const auto n = plane_corners(g, i, k);
 #pragma GCC unroll 3
   for (int q = 0; q < 3; ++q) {
     const double u00 = velocity[3 * n[0] + q], u10 = velocity[3 * n[1] + q];
     const double u01 = velocity[3 * n[2] + q], u11 = velocity[3 * n[3] + q];
-    const double mode = weight * (0.25 * ((u00 - u10) + (u11 - u01)));
-    delta[3 * n[0] + q] += mode;
-    delta[3 * n[1] + q] -= mode;
-    delta[3 * n[2] + q] -= mode;
-    delta[3 * n[3] + q] += mode;
+    mode[q] = weight * (0.25 * ((u00 - u10) + (u11 - u01)));
   }
 }
 
@@ -178,19 +175,29 @@ void ContinuumSolver::mark_stress_cells() {
 
 void ContinuumSolver::compute_node_mass() {
   std::vector<double>& mass = state_.node_mass;
+  const Grid& g = grid_;
+  const double volume = g.cell_volume();
+  std::vector<double>& share = cell_share_;  // 1/8 of the cell's mass, m
+  share.resize(g.cells());
+  for (size_t c = 0; c < g.cells(); ++c) share[c] = kSolidDensity * state_.phi[c] * state_.fill[c] * volume / 8.0;
+  if (g.ny == 1) {  // plane: each of the 4 nodes is a y-pair of corners, 2 shares
+    for (int k = 0; k <= g.nz; ++k)
+      for (int i = 0; i <= g.nx; ++i) {
+        double sum = 0.0;
+        for_plane_node_cells(g, i, k, [&](size_t c, int) {
+          if (share[c] > 0) sum += 2.0 * share[c];
+        });
+        mass[g.node(i, 0, k)] = sum;
+      }
+    return;
+  }
   std::fill(mass.begin(), mass.end(), 0.0);
-  const double volume = grid_.cell_volume();
-  for (int k = 0; k < grid_.nz; ++k)
-    for (int j = 0; j < grid_.ny; ++j)
-      for (int i = 0; i < grid_.nx; ++i) {
-        const size_t c = grid_.cell(i, j, k);
-        const double share = kSolidDensity * state_.phi[c] * state_.fill[c] * volume / 8.0;
-        if (share <= 0) continue;
-        if (grid_.ny == 1) {  // plane: each of the 4 nodes is a y-pair of corners, 2 shares
-          for (size_t n : plane_corners(grid_, i, k)) mass[n] += 2.0 * share;
-          continue;
-        }
-        for (size_t n : cell_corners(grid_, i, j, k)) mass[n] += share;
+  for (int k = 0; k < g.nz; ++k)
+    for (int j = 0; j < g.ny; ++j)
+      for (int i = 0; i < g.nx; ++i) {
+        const size_t c = g.cell(i, j, k);
+        if (share[c] <= 0) continue;
+        for (size_t n : cell_corners(g, i, j, k)) mass[n] += share[c];
       }
 }
 
@@ -249,20 +256,52 @@ void ContinuumSolver::update_velocity(bool frozen) {
   mark_stress_cells();
   compute_node_mass();
   std::vector<double>& force = state_.force;
-  std::fill(force.begin(), force.end(), 0.0);
-  // Internal force f = -sum_c V fill sigma . grad N  (div sigma at the nodes).
-  for (int k = 0; k < g.nz; ++k)
-    for (int j = 0; j < g.ny; ++j)
-      for (int i = 0; i < g.nx; ++i) {
-        const size_t c = g.cell(i, j, k);
-        if (!stress_cell_[c]) continue;
-        const Eigen::Matrix3d sigma = stress_matrix(state_.stress, c) + stress_matrix(state_.viscous_stress, c);
-        // Over the open orifice nothing lies below the base nodes: the weak
-        // form's natural condition, no traction (sigma.n = 0), as at the free surface.
-        add_internal_force(g, sigma, volume * state_.fill[c], i, j, k, force);
-      }
   const std::vector<double>& mass = state_.node_mass;
-  for (size_t n = 0; n < g.nodes(); ++n) force[3 * n + 2] -= mass[n] * gravity;
+  // Internal force f = -sum_c V fill sigma . grad N  (div sigma at the nodes),
+  // then gravity. Over the open orifice nothing lies below the base nodes: the
+  // weak form's natural condition, no traction (sigma.n = 0), as at the free surface.
+  if (g.ny == 1) {  // plane: each cell's terms once, then each node sums its cells'
+    // Scale -V fill / (2h) of two cells divided as a pair (add_internal_force's plane terms).
+    force_terms_.resize(g.cells());
+    auto terms = [&](size_t c, double scale) {
+      if (stress_cell_[c])
+        force_terms_[c] = plane_force_terms(&state_.stress[6 * c], &state_.viscous_stress[6 * c], scale);
+    };
+    const size_t cells = g.cells();
+    for (size_t c = 0; c + 1 < cells; c += 2) {
+      const DoublePair scale = -(volume * load_pair(&state_.fill[c])) / (2.0 * g.h);
+      terms(c, scale[0]);
+      terms(c + 1, scale[1]);
+    }
+    if (cells % 2) terms(cells - 1, -(volume * state_.fill[cells - 1]) / (2.0 * g.h));
+    for (int k = 0; k <= g.nz; ++k)
+      for (int i = 0; i <= g.nx; ++i) {
+        // Components x and y summed as a pair, z alone (kept in registers).
+        DoublePair f_xy = make_pair_of(0.0, 0.0);
+        double f_z = 0.0;
+        for_plane_node_cells(g, i, k, [&](size_t c, int corner) {
+          if (!stress_cell_[c]) return;
+          const PlaneForceTerms& t = force_terms_[c];
+          const DoublePair gx = load_pair(t.gx), gz = load_pair(t.gz);
+          f_xy += (corner & 1 ? gx : -gx) + (corner & 2 ? gz : -gz);
+          f_z += plane_corner_force(t, corner, 2);
+        });
+        const size_t n = g.node(i, 0, k);
+        store_pair(&force[3 * n], f_xy);
+        force[3 * n + 2] = f_z - mass[n] * gravity;
+      }
+  } else {
+    std::fill(force.begin(), force.end(), 0.0);
+    for (int k = 0; k < g.nz; ++k)
+      for (int j = 0; j < g.ny; ++j)
+        for (int i = 0; i < g.nx; ++i) {
+          const size_t c = g.cell(i, j, k);
+          if (!stress_cell_[c]) continue;
+          const Eigen::Matrix3d sigma = stress_matrix(state_.stress, c) + stress_matrix(state_.viscous_stress, c);
+          add_internal_force(g, sigma, volume * state_.fill[c], i, j, k, force);
+        }
+    for (size_t n = 0; n < g.nodes(); ++n) force[3 * n + 2] -= mass[n] * gravity;
+  }
 
   // Convective acceleration (u.grad)u, upwind along each axis, from the old
   // velocity; written for the nodes holding mass (the only ones that read it).
@@ -270,6 +309,7 @@ void ContinuumSolver::update_velocity(bool frozen) {
   if (!frozen) {
     convection_.resize(3 * g.nodes());
     const size_t plane = size_t(g.nx + 1) * g.ny;
+    const DoublePair spacing_xz = make_pair_of(g.h, g.h);
     for (int k = 0; k <= g.nz; ++k)
       for (int j = 0; j < g.ny; ++j)
         for (int i = 0; i <= g.nx; ++i) {
@@ -278,27 +318,33 @@ void ContinuumSolver::update_velocity(bool frozen) {
           const double* un = &u[3 * n];
           // speed * upwind difference -s (u_n - u_m) / spacing along one axis,
           // m = the neighbour n + s (none beyond the walls, base and top, or without mass: 0).
-          auto upwind_term = [&](double speed, bool inside, size_t m, double spacing, double out[3]) {
+          // upwind_numerator gives -s (u_n - u_m) (or 0); the x and z ones are divided as pairs.
+          auto upwind_numerator = [&](double speed, bool inside, size_t m, double out[3]) {
             const int s = speed > 0 ? -1 : 1;
-            double d[3] = {0.0, 0.0, 0.0};
             if (inside && m != n && mass[m] > mass_floor_)
-              for (int q = 0; q < 3; ++q) d[q] = -s * (un[q] - u[3 * m + q]) / spacing;
-            for (int q = 0; q < 3; ++q) out[q] = speed * d[q];
+              for (int q = 0; q < 3; ++q) out[q] = -s * (un[q] - u[3 * m + q]);
+            else
+              for (int q = 0; q < 3; ++q) out[q] = 0.0;
           };
           const bool back_x = un[0] > 0, back_z = un[2] > 0;
-          double ax[3], az[3];
-          upwind_term(un[0], back_x ? i > 0 : i < g.nx, back_x ? n - 1 : n + 1, g.h, ax);
-          upwind_term(un[2], back_z ? k > 0 : k < g.nz, back_z ? n - plane : n + plane, g.h, az);
+          double num_x[3], num_z[3];
+          upwind_numerator(un[0], back_x ? i > 0 : i < g.nx, back_x ? n - 1 : n + 1, num_x);
+          upwind_numerator(un[2], back_z ? k > 0 : k < g.nz, back_z ? n - plane : n + plane, num_z);
+          const DoublePair speed_xz = make_pair_of(un[0], un[2]);
           double* conv = &convection_[3 * n];
-          for (int q = 0; q < 3; ++q) conv[q] = ax[q] + az[q];
+          for (int q = 0; q < 3; ++q) {
+            const DoublePair term = speed_xz * (make_pair_of(num_x[q], num_z[q]) / spacing_xz);
+            conv[q] = term[0] + term[1];
+          }
           if (g.ny > 1) {  // y is periodic: the neighbour row wraps
-            double ay[3];
-            upwind_term(un[1], true, g.node(i, j + (un[1] > 0 ? -1 : 1), k), g.hy, ay);
-            for (int q = 0; q < 3; ++q) conv[q] += ay[q];
+            double num_y[3];
+            upwind_numerator(un[1], true, g.node(i, j + (un[1] > 0 ? -1 : 1), k), num_y);
+            for (int q = 0; q < 3; ++q) conv[q] += un[1] * (num_y[q] / g.hy);
           }
         }
   }
 
+  // u += dt (f / m - (u.grad)u), the x and y components divided as a pair.
   for (size_t n = 0; n < g.nodes(); ++n) {
     double* un = &state_.velocity[3 * n];
     const double m = mass[n];
@@ -306,7 +352,11 @@ void ContinuumSolver::update_velocity(bool frozen) {
       un[0] = un[1] = un[2] = 0.0;
       continue;
     }
-    for (int q = 0; q < 3; ++q) un[q] += dt * (force[3 * n + q] / m - (frozen ? 0.0 : convection_[3 * n + q]));
+    const double* f = &force[3 * n];
+    const DoublePair conv_xy = frozen ? make_pair_of(0.0, 0.0) : load_pair(&convection_[3 * n]);
+    const double conv_z = frozen ? 0.0 : convection_[3 * n + 2];
+    store_pair(un, load_pair(un) + dt * (load_pair(f) / m - conv_xy));
+    un[2] += dt * (f[2] / m - conv_z);
   }
 }
 
@@ -321,24 +371,52 @@ void ContinuumSolver::damp_hourglass() {
   const double dt_ref = 0.5 * spacing / wave_speed_;
   const double alpha = 1.0 - std::pow(1.0 - scene_.numerics.hourglass, state_.dt / dt_ref);
   if (alpha > 0) {
-    std::vector<char>& constrained = constrained_;
-    constrained.assign(g.nodes(), 0);
-    for (int k = 0; k <= g.nz; ++k)
-      for (int i = 0; i <= g.nx; ++i)
-        if (boundaries_.is_constrained(state_, i, k))
-          for (int j = 0; j < g.ny; ++j) constrained[g.node(i, j, k)] = 1;
+    const std::vector<char>& constrained = boundaries_.constrained_nodes(state_);
+    const std::vector<double>& mass = state_.node_mass;
+    std::vector<double>& share = cell_share_;
+    share.resize(g.cells());
+    for (size_t c = 0; c < g.cells(); ++c) share[c] = kSolidDensity * state_.phi[c] * state_.fill[c] * volume / 8.0;
     std::vector<double>& delta = hourglass_scratch_;
+    if (g.ny == 1) {
+      // Plane: each cell's mode from the velocities before any change, then
+      // each free node sums its cells' (+-mode, for_plane_node_cells) and moves.
+      delta.resize(3 * g.cells());
+      for (int k = 0; k < g.nz; ++k)
+        for (int i = 0; i < g.nx; ++i) {
+          const size_t c = g.cell(i, 0, k);
+          if (share[c] > 0) plane_hourglass_mode(g, state_.velocity, i, k, 2.0 * share[c], &delta[3 * c]);
+        }
+      for (int k = 0; k <= g.nz; ++k)
+        for (int i = 0; i <= g.nx; ++i) {
+          const size_t n = g.node(i, 0, k);
+          if (mass[n] <= mass_floor_ || constrained[n]) continue;
+          // Components x and y summed as a pair, z alone (kept in registers).
+          DoublePair d_xy = make_pair_of(0.0, 0.0);
+          double d_z = 0.0;
+          for_plane_node_cells(g, i, k, [&](size_t c, int corner) {
+            if (share[c] <= 0) return;
+            const double* mode = &delta[3 * c];
+            if (corner == 0 || corner == 3) {
+              d_xy += load_pair(mode);
+              d_z += mode[2];
+            } else {
+              d_xy -= load_pair(mode);
+              d_z -= mode[2];
+            }
+          });
+          // u -= alpha delta / m, the x and y components divided as a pair.
+          double* u = &state_.velocity[3 * n];
+          store_pair(u, load_pair(u) - alpha * d_xy / mass[n]);
+          u[2] -= alpha * d_z / mass[n];
+        }
+      return;
+    }
     delta.assign(3 * g.nodes(), 0.0);
     for (int k = 0; k < g.nz; ++k)
       for (int j = 0; j < g.ny; ++j)
         for (int i = 0; i < g.nx; ++i) {
           const size_t c = g.cell(i, j, k);
-          const double share = kSolidDensity * state_.phi[c] * state_.fill[c] * volume / 8.0;
-          if (share <= 0) continue;
-          if (g.ny == 1) {
-            plane_hourglass_defect(g, state_.velocity, i, k, 2.0 * share, delta);
-            continue;
-          }
+          if (share[c] <= 0) continue;
           const auto corners = cell_corners(g, i, j, k);
           double u[8][3], mean[3] = {0.0, 0.0, 0.0}, dx[3] = {0.0, 0.0, 0.0}, dy[3] = {0.0, 0.0, 0.0},
                           dz[3] = {0.0, 0.0, 0.0};
@@ -368,14 +446,18 @@ void ContinuumSolver::damp_hourglass() {
             for (int q = 0; q < 3; ++q) {
               const double linear = mean[q] + (corner & 1 ? lx[q] : -lx[q]) + (corner & 2 ? ly[q] : -ly[q]) +
                                     (corner & 4 ? lz[q] : -lz[q]);
-              d[q] += share * (u[corner][q] - linear);
+              d[q] += share[c] * (u[corner][q] - linear);
             }
           }
         }
+    // u -= alpha delta / m, the x and y components divided as a pair.
     for (size_t n = 0; n < g.nodes(); ++n) {
-      const double m = state_.node_mass[n];
+      const double m = mass[n];
       if (m <= mass_floor_ || constrained[n]) continue;
-      for (int q = 0; q < 3; ++q) state_.velocity[3 * n + q] -= alpha * delta[3 * n + q] / m;
+      double* u = &state_.velocity[3 * n];
+      const double* d = &delta[3 * n];
+      store_pair(u, load_pair(u) - alpha * load_pair(d) / m);
+      u[2] -= alpha * d[2] / m;
     }
   }
 }

@@ -17,6 +17,7 @@
 
 #include "model/continuum/boundaries.hh"
 #include "model/continuum/continuum_state.hh"
+#include "model/continuum/discrete_operators.hh"
 #include "model/continuum/fluidity.hh"
 #include "model/grid.hh"
 #include "model/model_state.hh"
@@ -201,9 +202,10 @@ class ContinuumSolver {
   std::vector<char> stress_cell_;      ///< per cell: carries_stress(c), refreshed by mark_stress_cells()
   FluiditySolver fluidity_solver_;     ///< the nonlocal solve and its scratch
   // Scratch of the phases, kept so a step allocates nothing:
+  std::vector<double> cell_share_;         ///< 1/8 of each cell's mass, m (compute_node_mass)
+  std::vector<PlaneForceTerms> force_terms_;  ///< per cell, its internal force terms (update_velocity, ny = 1)
   std::vector<double> convection_;         ///< (u.grad)u, 3 per node (update_velocity)
-  std::vector<double> hourglass_scratch_;  ///< hourglass velocity defect times mass, 3 per node
-  std::vector<char> constrained_;          ///< per node: carries a wall constraint (damp_hourglass)
+  std::vector<double> hourglass_scratch_;  ///< hourglass defect times mass: 3 per cell (its mode, ny = 1) or per node
   std::vector<char> has_mass_, next_has_mass_;  ///< per node: holds mass or a velocity extended into it
   std::vector<double> stress_before_advection_;  ///< advect_upwind's old stress, 6 per cell
   std::vector<double> level_set_before_, fill_before_, plate_before_;  ///< per cell, before transport()

@@ -59,6 +59,26 @@ Eigen::Matrix3d stress_matrix(const std::vector<double>& stress, size_t cell);
 /// Stores the symmetric matrix `sigma` as the 6 components of cell `cell`.
 void store_stress(std::vector<double>& stress, size_t cell, const Eigen::Matrix3d& sigma);
 
+/// The cells of node (i, k) of a one-layer grid (ny = 1) that lie inside the
+/// grid, in cell order, each with the node's plane corner in it (a + 2c, as
+/// plane_corners): visit(cell, corner) for (i-1, k-1) corner 3, (i, k-1)
+/// corner 2, (i-1, k) corner 1, (i, k) corner 0. A node's sum over them in
+/// this order adds the same terms in the same order as a loop over the cells
+/// adding to their corners, so it has the same bits, without the chain of
+/// stores and reloads that loop makes through the nodes two cells share.
+template <class Visit>
+void for_plane_node_cells(const Grid& g, int i, int k, Visit&& visit);
+
+/// The internal force terms of a plane cell (ny = 1): gx = -V sigma e_x / (2h),
+/// gz = -V sigma e_z / (2h), sigma = stress + viscous (6 components each, xx yy
+/// zz yz xz xy) held by volume V; scale = -V / (2h). Corner a + 2c of the cell
+/// takes plane_corner_force(t, corner, axis) = (a ? gx : -gx) + (c ? gz : -gz).
+struct PlaneForceTerms {
+  double gx[3], gz[3];
+};
+PlaneForceTerms plane_force_terms(const double stress[6], const double viscous[6], double scale);
+double plane_corner_force(const PlaneForceTerms& t, int corner, int axis);
+
 /// Adds the internal force of stress `sigma` held by volume `volume` of cell
 /// (i, j, k) (a ghost cell below the base for k = -1: only its k = 0 corners
 /// exist) to the node forces: f_corner -= volume * sigma * w_corner.
@@ -176,6 +196,30 @@ inline void store_stress(std::vector<double>& stress, size_t cell, const Eigen::
   s[3] = 0.5 * (m(1, 2) + m(2, 1));
   s[4] = 0.5 * (m(0, 2) + m(2, 0));
   s[5] = 0.5 * (m(0, 1) + m(1, 0));
+}
+
+template <class Visit>
+inline void for_plane_node_cells(const Grid& g, int i, int k, Visit&& visit) {
+  const size_t c = size_t(k) * g.nx + i;  // cell (i, k), or where it would be
+  if (k > 0) {
+    if (i > 0) visit(c - g.nx - 1, 3);
+    if (i < g.nx) visit(c - g.nx, 2);
+  }
+  if (k < g.nz) {
+    if (i > 0) visit(c - 1, 1);
+    if (i < g.nx) visit(c, 0);
+  }
+}
+
+inline PlaneForceTerms plane_force_terms(const double stress[6], const double viscous[6], double scale) {
+  // sigma(a, 0) = (xx, xy, xz), sigma(a, 2) = (xz, yz, zz).
+  const double xx = stress[0] + viscous[0], zz = stress[2] + viscous[2], yz = stress[3] + viscous[3];
+  const double xz = stress[4] + viscous[4], xy = stress[5] + viscous[5];
+  return {{scale * xx, scale * xy, scale * xz}, {scale * xz, scale * yz, scale * zz}};
+}
+
+inline double plane_corner_force(const PlaneForceTerms& t, int corner, int axis) {
+  return (corner & 1 ? t.gx[axis] : -t.gx[axis]) + (corner & 2 ? t.gz[axis] : -t.gz[axis]);
 }
 
 inline void add_internal_force(const Grid& g, const Eigen::Matrix3d& sigma, double volume, int i, int j, int k,
