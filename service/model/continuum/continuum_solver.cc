@@ -229,13 +229,15 @@ void ContinuumSolver::update_time_step(bool forced) {
     }
     return;
   }
-  double speed_max = 0;
+  // The largest |u|^2, then one square root: sqrt is monotone and correctly
+  // rounded, so sqrt(max |u|^2) is exactly the largest sqrt(|u|^2).
+  double speed2_max = 0;
   for (size_t n = 0; n < grid_.nodes(); ++n)
     if (state_.node_mass[n] > mass_floor_) {
       const double* u = &state_.velocity[3 * n];
-      speed_max = std::max(speed_max, std::sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]));
+      speed2_max = std::max(speed2_max, u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
     }
-  state_.dt = scene_.numerics.cfl * spacing / (wave_speed_ + speed_max);
+  state_.dt = scene_.numerics.cfl * spacing / (wave_speed_ + std::sqrt(speed2_max));
 }
 
 // ---------------------------------------------------------------- phases
@@ -682,7 +684,48 @@ void ContinuumSolver::transport() {
   add_to(state_.phi_clamps, moved.clamps);
 }
 
+bool ContinuumSolver::solution_looks_sound() const {
+  // x * 0 is (+-)0 for a finite x and NaN for an infinite or NaN one, which
+  // compares unequal to 0: the lanes' "unequal" masks or-ed over a field.
+  auto all_finite = [](const std::vector<double>& field) {
+    const DoublePair zero = splat<DoublePair>(0.0);
+    LaneMask unequal = {0, 0}, unequal_next = {0, 0};  // two masks: 4 values per round
+    const size_t size = field.size(), quads = size / 4;
+    const double* v = field.data();
+    for (size_t n = 0; n < quads; ++n) {
+      unequal |= load_pair(&v[4 * n]) * 0.0 != zero;
+      unequal_next |= load_pair(&v[4 * n + 2]) * 0.0 != zero;
+    }
+    bool bad = any_lane(unequal | unequal_next);
+    for (size_t n = 4 * quads; n < size; ++n) bad = bad || v[n] * 0.0 != 0.0;
+    return !bad;
+  };
+  if (!all_finite(state_.velocity) || !all_finite(state_.stress) || !all_finite(state_.phi) ||
+      !all_finite(state_.level_set))
+    return false;
+  // sqrt is monotone and correctly rounded: no node's speed exceeds the limit
+  // when the square root of the largest |u|^2 does not.
+  // The largest |u|^2 over even and over odd nodes, then of the two (the
+  // largest of a set, whatever the order; the sums are the usual (ux^2 + uy^2) + uz^2).
+  double speed2_even = 0, speed2_odd = 0;
+  const double* velocity = state_.velocity.data();
+  auto speed2 = [&](size_t n) {
+    const double* u = &velocity[3 * n];
+    const DoublePair xy = load_pair(u) * load_pair(u);
+    return xy[0] + xy[1] + u[2] * u[2];
+  };
+  const size_t nodes = grid_.nodes();
+  for (size_t n = 0; n + 1 < nodes; n += 2) {
+    speed2_even = std::max(speed2_even, speed2(n));
+    speed2_odd = std::max(speed2_odd, speed2(n + 1));
+  }
+  if (nodes % 2) speed2_even = std::max(speed2_even, speed2(nodes - 1));
+  return !(std::sqrt(std::max(speed2_even, speed2_odd)) > scene_.numerics.max_speed_factor * wave_speed_);
+}
+
 void ContinuumSolver::check_solution() const {
+  if (solution_looks_sound()) return;
+  // Something is wrong: find the first offending node or cell and name it.
   const Grid& g = grid_;
   auto where = [&](const std::string& what) {
     std::ostringstream s;

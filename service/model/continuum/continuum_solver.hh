@@ -166,6 +166,9 @@ class ContinuumSolver {
   double bulk_residual() const;
 
  private:
+  /// The fast pass of check_solution(): every velocity, stress, phi and level
+  /// set value finite and no node faster than the limit.
+  bool solution_looks_sound() const;
   /// Cell c carries stress: holds material that is connected (phi >= phi_sep).
   bool carries_stress(size_t c) const;
   /// stress_cell_ from the current fill and phi (they hold still from the

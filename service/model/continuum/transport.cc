@@ -89,18 +89,18 @@ void advect_upwind(const Grid& g, const std::vector<double>& cell_velocity, doub
 
 PhiTransportResult advect_phi(const Grid& g, const std::vector<double>& node_velocity, const PhiTransportInput& in,
                               std::vector<double>& phi, PhiTransportScratch& scratch) {
-  scratch.old = phi;
+  // The old phi moves to scratch.old; every cell of phi is written at the end.
+  scratch.old.swap(phi);
+  phi.resize(scratch.old.size());
   const std::vector<double>& old = scratch.old;
   auto node_u = [&](int i, int j, int k, int comp) { return node_velocity[3 * g.node(i, j, k) + comp]; };
   // Face-normal velocity: mean of the 4 nodes of the face; on a plane grid
-  // (ny = 1) its y-pair of nodes is one node: the mean of the other 2.
+  // (ny = 1) its y-pair of nodes is one node: the mean of the other 2 (below).
   const bool plane = g.ny == 1;
   auto ux_face = [&](int i, int j, int k) {  // x-face at x = i h of cell row (j, k)
-    if (plane) return 0.5 * (node_u(i, 0, k, 0) + node_u(i, 0, k + 1, 0));
     return 0.25 * (node_u(i, j, k, 0) + node_u(i, j + 1, k, 0) + node_u(i, j, k + 1, 0) + node_u(i, j + 1, k + 1, 0));
   };
   auto uz_face = [&](int i, int j, int k) {  // z-face at z = k h
-    if (plane) return 0.5 * (node_u(i, 0, k, 2) + node_u(i + 1, 0, k, 2));
     return 0.25 * (node_u(i, j, k, 2) + node_u(i + 1, j, k, 2) + node_u(i, j + 1, k, 2) + node_u(i + 1, j + 1, k, 2));
   };
   auto uy_face = [&](int i, int j, int k) {  // y-face at y = j hy
@@ -116,7 +116,10 @@ PhiTransportResult advect_phi(const Grid& g, const std::vector<double>& node_vel
   PhiClampTally& clamps = result.clamps;
   // Net outflow of solid volume from each cell, accumulated face by face, d^3.
   std::vector<double>& outflow = scratch.outflow;
-  outflow.assign(g.cells(), 0.0);
+  if (plane)
+    outflow.resize(g.cells());  // every cell written below
+  else
+    outflow.assign(g.cells(), 0.0);
   auto flux = [&](size_t low, size_t high, double u, double area) {
     if (in.plate_before[low] >= 1.0 || in.plate_before[high] >= 1.0) return;  // a face of the solid plate
     const double upwind = u > 0 ? old[low] : old[high];
@@ -124,33 +127,87 @@ PhiTransportResult advect_phi(const Grid& g, const std::vector<double>& node_vel
     outflow[low] += f;
     outflow[high] -= f;
   };
-  for (int k = 0; k < g.nz; ++k)
-    for (int j = 0; j < g.ny; ++j)
+  if (plane) {
+    // Each face's flux once (the +x and +z faces of each cell, their wetted
+    // parts divided as a pair), and each cell's outflow summed in registers in
+    // the order the loop below adds to it: -(z-face below), -(x-face at left),
+    // +(x-face at right), +(z-face above), + base, + top.
+    std::vector<double>& face = scratch.face_flux;
+    face.resize(2 * g.cells());
+    const size_t row = size_t(g.nx), node_row = size_t(g.nx + 1);
+    const DoublePair spacing = make_pair_of(g.h, g.h), area_xz = make_pair_of(ax, az);
+    auto solid_face = [&](size_t low, size_t high) {
+      return in.plate_before[low] >= 1.0 || in.plate_before[high] >= 1.0;
+    };
+    auto u_node = [&](int i, int k, int comp) { return node_velocity[3 * (size_t(k) * node_row + i) + comp]; };
+    for (int k = 0; k < g.nz; ++k)
       for (int i = 0; i < g.nx; ++i) {
-        const size_t c = g.cell(i, j, k);
-        if (i + 1 < g.nx) flux(c, g.cell(i + 1, j, k), ux_face(i + 1, j, k), ax);
-        if (k + 1 < g.nz) flux(c, g.cell(i, j, k + 1), uz_face(i, j, k + 1), az);
-        if (g.ny > 1) flux(c, g.cell(i, g.wrap_y(j + 1), k), uy_face(i, j + 1, k), ay);
-        if (k == 0) {  // base: outward only, through a face over the slot
-          // (its nodes' velocities already carry the open fractions: boundaries.hh)
-          const double u = uz_face(i, j, 0), open = in.orifice_open(i);
-          if (u < 0 && open > 0) {
+        const size_t c = size_t(k) * row + i;
+        const bool has_x = i + 1 < g.nx, has_z = k + 1 < g.nz;
+        const size_t right = has_x ? c + 1 : c, above = has_z ? c + row : c;  // (c itself where there is no face)
+        const DoublePair level_sums =
+            make_pair_of(in.level_set[c] + in.level_set[right], in.level_set[c] + in.level_set[above]);
+        const DoublePair wet = clamp_of(0.5 - 0.5 * level_sums / spacing, 0.0, 1.0);
+        const bool flux_x = has_x && !solid_face(c, right), flux_z = has_z && !solid_face(c, above);
+        // Face velocity, upwind phi and the flux u phi wet A dt of the two faces as a pair.
+        const DoublePair u = 0.5 * (make_pair_of(u_node(i + 1, k, 0), u_node(i, k + 1, 2)) +
+                                    make_pair_of(u_node(i + 1, k + 1, 0), u_node(i + 1, k + 1, 2)));
+        const DoublePair upwind = make_pair_of(u[0] > 0 ? old[c] : old[right], u[1] > 0 ? old[c] : old[above]);
+        const DoublePair f = u * upwind * wet * area_xz * dt;
+        const double fx = flux_x ? f[0] : 0.0, fz = flux_z ? f[1] : 0.0;
+        face[2 * c] = fx;
+        face[2 * c + 1] = fz;
+        double out = 0.0;
+        if (k > 0 && !solid_face(c - row, c)) out -= face[2 * (c - row) + 1];
+        if (i > 0 && !solid_face(c - 1, c)) out -= face[2 * (c - 1)];
+        if (flux_x) out += fx;
+        if (flux_z) out += fz;
+        if (k == 0) {  // base: outward only, through a face over the slot (open fractions: boundaries.hh)
+          const double u = 0.5 * (u_node(i, 0, 2) + u_node(i + 1, 0, 2));
+          if (u < 0 && in.orifice_open(i) > 0) {
             const double f = -u * old[c] * in.fill_before[c] * az * dt;
-            outflow[c] += f;
+            out += f;
             discharged += f;
           }
         }
         if (k + 1 == g.nz) {  // top: material may leave, nothing enters
-          const double u = uz_face(i, j, g.nz);
-          if (u > 0) outflow[c] += u * old[c] * in.fill_before[c] * az * dt;
+          const double u = 0.5 * (u_node(i, g.nz, 2) + u_node(i + 1, g.nz, 2));
+          if (u > 0) out += u * old[c] * in.fill_before[c] * az * dt;
         }
+        outflow[c] = out;
       }
+  } else {
+    for (int k = 0; k < g.nz; ++k)
+      for (int j = 0; j < g.ny; ++j)
+        for (int i = 0; i < g.nx; ++i) {
+          const size_t c = g.cell(i, j, k);
+          if (i + 1 < g.nx) flux(c, g.cell(i + 1, j, k), ux_face(i + 1, j, k), ax);
+          if (k + 1 < g.nz) flux(c, g.cell(i, j, k + 1), uz_face(i, j, k + 1), az);
+          if (g.ny > 1) flux(c, g.cell(i, g.wrap_y(j + 1), k), uy_face(i, j + 1, k), ay);
+          if (k == 0) {  // base: outward only, through a face over the slot
+            // (its nodes' velocities already carry the open fractions: boundaries.hh)
+            const double u = uz_face(i, j, 0), open = in.orifice_open(i);
+            if (u < 0 && open > 0) {
+              const double f = -u * old[c] * in.fill_before[c] * az * dt;
+              outflow[c] += f;
+              discharged += f;
+            }
+          }
+          if (k + 1 == g.nz) {  // top: material may leave, nothing enters
+            const double u = uz_face(i, j, g.nz);
+            if (u > 0) outflow[c] += u * old[c] * in.fill_before[c] * az * dt;
+          }
+        }
+  }
   // Solid volume per cell after the fluxes, in units of V. Where the plate
   // squeezes a cell faster than the fluxes empty it (it closes the cell, or
   // packs it past phi_max), the excess moves to the cell above.
   std::vector<double>& solid = scratch.solid;
   solid.resize(g.cells());
-  for (size_t c = 0; c < g.cells(); ++c) solid[c] = old[c] * in.fill_before[c] - outflow[c] / volume;
+  const size_t cells = g.cells(), even = cells - cells % 2;  // two cells at a time, then the last
+  for (size_t c = 0; c < even; c += 2)
+    store_pair(&solid[c], load_pair(&old[c]) * load_pair(&in.fill_before[c]) - load_pair(&outflow[c]) / volume);
+  for (size_t c = even; c < cells; ++c) solid[c] = old[c] * in.fill_before[c] - outflow[c] / volume;
   for (int k = 0; k < g.nz; ++k)
     for (int j = 0; j < g.ny; ++j)
       for (int i = 0; i < g.nx; ++i) {
@@ -166,20 +223,29 @@ PhiTransportResult advect_phi(const Grid& g, const std::vector<double>& node_vel
         }
         solid[c] = room;
       }
-  for (size_t c = 0; c < g.cells(); ++c) {
-    if (in.fill_after[c] <= 1e-9) {  // the surface left the cell: what it held leaves the mass
+  // phi = solid / fill_after, the quotients of two cells divided as a pair
+  // (a lane of an emptied cell divides by ~0 and goes unused).
+  auto finish = [&](size_t c, double quotient) {
+    if (in.fill_after[c] <= 1e-9) {  // the surface left the cell: what it held leaves the mass; phi stays
       if (solid[c] > 0) clamps.stranded += solid[c] * volume;
       else clamps.floored -= solid[c] * volume;
-      continue;
+      phi[c] = old[c];
+      return;
     }
     // Above: no cell left holding material is over its room (the excess moved up or was capped).
     if (solid[c] < 0) {
       clamps.floored -= solid[c] * volume;
       phi[c] = 0.0;
     } else {  // min: solid == room can divide to one ulp above phi_max
-      phi[c] = std::min(solid[c] / in.fill_after[c], in.phi_max);
+      phi[c] = std::min(quotient, in.phi_max);
     }
+  };
+  for (size_t c = 0; c < even; c += 2) {
+    const DoublePair quotient = load_pair(&solid[c]) / load_pair(&in.fill_after[c]);
+    finish(c, quotient[0]);
+    finish(c + 1, quotient[1]);
   }
+  for (size_t c = even; c < cells; ++c) finish(c, solid[c] / in.fill_after[c]);
   return result;
 }
 

@@ -62,6 +62,7 @@ struct PhiTransportResult {
 /// `scratch` holds the per-cell work arrays between calls (no allocation per step).
 struct PhiTransportScratch {
   std::vector<double> old, outflow, solid;  ///< phi before, net outflow (d^3), solid after (units of V)
+  std::vector<double> face_flux;            ///< plane grid: flux out of each cell's +x and +z faces, 2 per cell, d^3
 };
 PhiTransportResult advect_phi(const Grid& g, const std::vector<double>& node_velocity, const PhiTransportInput& input,
                               std::vector<double>& phi, PhiTransportScratch& scratch);
