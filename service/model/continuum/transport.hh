@@ -19,10 +19,11 @@ std::vector<double> cell_velocities(const Grid& g, const std::vector<double>& no
 void cell_velocities(const Grid& g, const std::vector<double>& node_velocity, std::vector<double>& out);
 
 /// Upwind advection of a cell field with `components` values per cell over dt,
-/// using the old field (copied into `old`, the caller's scratch) for the
-/// differences. Only cells where active[c] != 0 change (every cell when
-/// `active` is null); a neighbour that is outside the grid or not active
-/// counts as equal to the cell (no gradient across it).
+/// using the old field for the differences: on return `old` (the caller's
+/// scratch, swapped with `field`) holds the field before the step. Only cells
+/// where active[c] != 0 change (every cell when `active` is null); a neighbour
+/// that is outside the grid or not active counts as equal to the cell (no
+/// gradient across it).
 void advect_upwind(const Grid& g, const std::vector<double>& cell_velocity, double dt, int components,
                    std::vector<double>& field, const std::vector<char>* active, std::vector<double>& old);
 
@@ -61,6 +62,7 @@ struct PhiTransportResult {
 /// `scratch` holds the per-cell work arrays between calls (no allocation per step).
 struct PhiTransportScratch {
   std::vector<double> old, outflow, solid;  ///< phi before, net outflow (d^3), solid after (units of V)
+  std::vector<double> face_flux;            ///< plane grid: flux out of each cell's +x and +z faces, 2 per cell, d^3
 };
 PhiTransportResult advect_phi(const Grid& g, const std::vector<double>& node_velocity, const PhiTransportInput& input,
                               std::vector<double>& phi, PhiTransportScratch& scratch);
