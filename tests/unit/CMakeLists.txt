@@ -18,7 +18,8 @@ add_executable(granflow_unit_tests
   shm_cleanup_test.cc
   worker_pool_test.cc
   plane_fold_test.cc
-  equilibrium_damping_test.cc)
+  equilibrium_damping_test.cc
+  hdf5_abandon_test.cc)
 target_compile_definitions(granflow_unit_tests PRIVATE
   GRANFLOW_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
   PYTHON3="${Python3_EXECUTABLE}")
