@@ -4,8 +4,6 @@
 // disk): the close must write metadata still in HDF5's cache past the limit.
 #include <gtest/gtest.h>
 #include <sys/resource.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <csignal>
 #include <cstdlib>
@@ -17,6 +15,7 @@
 
 #include "io/hdf5_abandon.hh"
 #include "io/hdf5_errors.hh"
+#include "support/forked.hh"
 #include "support/temp_dir.hh"
 
 namespace granflow {
@@ -50,13 +49,9 @@ int close_past_the_limit(const std::string& path) {
 TEST(Hdf5Abandon, AFileWhoseCloseFailsIsLeakedAndTheProcessEndsWithoutACrash) {
   test::TempDir tmp;
   const std::string path = tmp.file("limited.h5");
-  const pid_t pid = fork();
-  ASSERT_GE(pid, 0);
-  if (pid == 0) std::exit(close_past_the_limit(path));  // std::exit: HDF5's cleanup runs unless skipped
-  int status = 0;
-  ASSERT_EQ(waitpid(pid, &status, 0), pid);
-  ASSERT_TRUE(WIFEXITED(status)) << "the child died of signal " << WTERMSIG(status);
-  EXPECT_EQ(WEXITSTATUS(status), 0) << "1: the close did not fail, 2: no leak or no mark";
+  // With exit handlers: HDF5's cleanup runs unless the process skips it.
+  const int code = test::run_forked([&] { return close_past_the_limit(path); }, test::ChildExit::with_exit_handlers);
+  EXPECT_EQ(code, 0) << "1: the close did not fail, 2: no leak or no mark, 128 + n: killed by signal n";
 }
 
 TEST(Hdf5Abandon, NothingLeakedIsNothingToSkip) {

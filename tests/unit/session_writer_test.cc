@@ -24,6 +24,7 @@
 #include "io/xdmf_sidecar.hh"
 #include "model/errors.hh"
 #include "support/h5_read.hh"
+#include "support/forked.hh"
 #include "support/temp_dir.hh"
 
 namespace granflow {
@@ -551,15 +552,13 @@ TEST(SessionWriterThread, AnHdf5FailureIsAQuietOutputErrorNamingTheCause) {
   test::TempDir tmp;
   const Grid g = small_grid();
   const std::string path = tmp.file("limited.h5");
-  const pid_t pid = fork();
-  ASSERT_GE(pid, 0);
-  if (pid == 0) {
+  const int exit_code = test::run_forked([&] {
     std::signal(SIGXFSZ, SIG_IGN);  // the write fails with EFBIG instead
     int code = 1;                   // 1: no OutputError
     try {
       SessionWriter probe(path, g, "");  // the size of an empty session
     } catch (...) {
-      _exit(4);
+      return 4;
     }
     const rlimit limit{rlim_t(std::filesystem::file_size(path) + 8192), RLIM_INFINITY};
     ::setrlimit(RLIMIT_FSIZE, &limit);
@@ -577,13 +576,9 @@ TEST(SessionWriterThread, AnHdf5FailureIsAQuietOutputErrorNamingTheCause) {
       if (code) std::fprintf(stdout, "message: %s\n", message.c_str());
     }
     if (code == 0 && !printed.empty()) code = 3, std::fprintf(stdout, "printed: %s\n", printed.c_str());
-    std::fflush(stdout);
-    _exit(code);
-  }
-  int status = 0;
-  ASSERT_EQ(waitpid(pid, &status, 0), pid);
-  ASSERT_TRUE(WIFEXITED(status)) << "the child died of signal " << WTERMSIG(status);
-  EXPECT_EQ(WEXITSTATUS(status), 0) << "1: no OutputError, 2: wrong message, 3: HDF5 printed, 4: setup";
+    return code;
+  });
+  EXPECT_EQ(exit_code, 0) << "1: no OutputError, 2: wrong message, 3: HDF5 printed, 4: setup, 128 + n: signal n";
 }
 
 
