@@ -169,14 +169,20 @@ TEST(PlaneFold, OperatorsMatchTheGeneralPath) {
     }
   expect_close(diff / scale, "velocity_gradient");
 
-  // Internal force of one cell's stress (and of a ghost cell below the base):
-  // on ny = 2 the cell (i, 0, k) of half the volume, twice (both y cells).
-  for (int k : {-1, 0, 3}) {
+  // Internal force of one cell's stress: the plane solver's terms
+  // (plane_force_terms at the cell's 4 corners) against the general form on
+  // ny = 2, the cell (i, 0, k) of half the volume, twice (both y cells).
+  for (int k : {0, 3}) {
     std::vector<double> f1(3 * g1.nodes(), 0.0), f2(3 * g2.nodes(), 0.0);
-    const Eigen::Matrix3d sigma = stress_matrix(one.state().stress, g1.cell(3, 0, std::max(k, 0)));
-    add_internal_force(g1, sigma, g1.cell_volume(), 3, 0, k, f1);
+    const size_t c = g1.cell(3, 0, k);
+    const double no_viscous[6] = {0, 0, 0, 0, 0, 0};
+    const PlaneForceTerms t = plane_force_terms(&one.state().stress[6 * c], no_viscous, -g1.cell_volume() / (2.0 * g1.h));
+    const auto corners = plane_corners(g1, 3, k);
+    for (int corner = 0; corner < 4; ++corner)
+      for (int a = 0; a < 3; ++a) f1[3 * corners[corner] + a] += plane_corner_force(t, corner, a);
+    const Eigen::Matrix3d sigma = stress_matrix(one.state().stress, c);
     for (int j = 0; j < 2; ++j) add_internal_force(g2, sigma, g2.cell_volume(), 3, j, k, f2);
-    expect_close(node_difference(g1, f1, g2, f2, 3, true), "add_internal_force, k = " + std::to_string(k));
+    expect_close(node_difference(g1, f1, g2, f2, 3, true), "plane_force_terms, k = " + std::to_string(k));
   }
 
   // Cell-centre velocities.

@@ -264,7 +264,7 @@ void ContinuumSolver::update_velocity(bool frozen) {
   // then gravity. Over the open orifice nothing lies below the base nodes: the
   // weak form's natural condition, no traction (sigma.n = 0), as at the free surface.
   if (g.ny == 1) {  // plane: each cell's terms once, then each node sums its cells'
-    // Scale -V fill / (2h) of two cells divided as a pair (add_internal_force's plane terms).
+    // Scale -V fill / (2h) of two cells divided as a pair (plane_force_terms).
     force_terms_.resize(g.cells());
     auto terms = [&](size_t c, double scale) {
       if (stress_cell_[c])

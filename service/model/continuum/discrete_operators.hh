@@ -81,7 +81,8 @@ double plane_corner_force(const PlaneForceTerms& t, int corner, int axis);
 
 /// Adds the internal force of stress `sigma` held by volume `volume` of cell
 /// (i, j, k) (a ghost cell below the base for k = -1: only its k = 0 corners
-/// exist) to the node forces: f_corner -= volume * sigma * w_corner.
+/// exist) to the node forces: f_corner -= volume * sigma * w_corner. The
+/// solver's plane path (ny = 1) gathers plane_force_terms per node instead.
 void add_internal_force(const Grid& g, const Eigen::Matrix3d& sigma, double volume, int i, int j, int k,
                         std::vector<double>& force);
 
@@ -227,27 +228,6 @@ inline void add_internal_force(const Grid& g, const Eigen::Matrix3d& sigma, doub
   // f_corner = -V sigma w_corner, w = (+-1/(4h), +-1/(4hy), +-1/(4h)): the three
   // signed columns of sigma scaled once, then added with each corner's signs.
   const bool ghost = k < 0;  // the ghost cell below the base: only its top corners (k = 0) exist
-  if (g.ny == 1) {
-    // Plane: each node takes its y-pair of corners, 2 (-V sigma w) with the
-    // y-weights cancelled: f = -V sigma (+-1/(2h), 0, +-1/(2h)).
-    const double c2 = -volume / (2.0 * g.h);
-    double gx[3], gz[3];
-#pragma GCC unroll 3
-    for (int a = 0; a < 3; ++a) {
-      gx[a] = c2 * sigma(a, 0);
-      gz[a] = c2 * sigma(a, 2);
-    }
-    const auto n = plane_corners(g, i, ghost ? 0 : k);
-#pragma GCC unroll 4
-    for (int corner = 0; corner < 4; ++corner) {
-      const bool top = corner & 2;
-      if (ghost && !top) continue;
-      double* f = &force[3 * (ghost ? n[corner - 2] : n[corner])];
-#pragma GCC unroll 3
-      for (int a = 0; a < 3; ++a) f[a] += (corner & 1 ? gx[a] : -gx[a]) + (top ? gz[a] : -gz[a]);
-    }
-    return;
-  }
   const double cx = -volume / (4.0 * g.h), cy = -volume / (4.0 * g.hy);
   double fx[3], fy[3], fz[3];
 #pragma GCC unroll 3
