@@ -80,8 +80,7 @@ PlaneForceTerms plane_force_terms(const double stress[6], const double viscous[6
 double plane_corner_force(const PlaneForceTerms& t, int corner, int axis);
 
 /// Adds the internal force of stress `sigma` held by volume `volume` of cell
-/// (i, j, k) (a ghost cell below the base for k = -1: only its k = 0 corners
-/// exist) to the node forces: f_corner -= volume * sigma * w_corner. The
+/// (i, j, k) to the node forces: f_corner -= volume * sigma * w_corner. The
 /// solver's plane path (ny = 1) gathers plane_force_terms per node instead.
 void add_internal_force(const Grid& g, const Eigen::Matrix3d& sigma, double volume, int i, int j, int k,
                         std::vector<double>& force);
@@ -227,7 +226,6 @@ inline void add_internal_force(const Grid& g, const Eigen::Matrix3d& sigma, doub
                                std::vector<double>& force) {
   // f_corner = -V sigma w_corner, w = (+-1/(4h), +-1/(4hy), +-1/(4h)): the three
   // signed columns of sigma scaled once, then added with each corner's signs.
-  const bool ghost = k < 0;  // the ghost cell below the base: only its top corners (k = 0) exist
   const double cx = -volume / (4.0 * g.h), cy = -volume / (4.0 * g.hy);
   double fx[3], fy[3], fz[3];
 #pragma GCC unroll 3
@@ -236,12 +234,11 @@ inline void add_internal_force(const Grid& g, const Eigen::Matrix3d& sigma, doub
     fy[a] = cy * sigma(a, 1);
     fz[a] = cx * sigma(a, 2);
   }
-  const auto n = cell_corners(g, i, j, ghost ? 0 : k);
+  const auto n = cell_corners(g, i, j, k);
 #pragma GCC unroll 8
   for (int corner = 0; corner < 8; ++corner) {
     const bool top = corner & 4;
-    if (ghost && !top) continue;
-    double* f = &force[3 * (ghost ? n[corner - 4] : n[corner])];
+    double* f = &force[3 * n[corner]];
 #pragma GCC unroll 3
     for (int a = 0; a < 3; ++a) f[a] += (corner & 1 ? fx[a] : -fx[a]) + (corner & 2 ? fy[a] : -fy[a]) + (top ? fz[a] : -fz[a]);
   }
