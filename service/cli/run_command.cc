@@ -76,8 +76,10 @@ std::string particle_counts(const RunModel& model) {
 void run_model(const RunOptions& o, const Scene& scene, RunSummary& summary, std::unique_ptr<RunModel>& model,
                std::unique_ptr<SessionWriterThread>& writer) {
   auto log = logger("model");
-  if (!model) {
-    model = make_run_model(scene);
+  const bool fresh = !model;  // else restored from a checkpoint, already at its equilibrium
+  if (fresh) model = make_run_model(scene);
+  model->set_threads(o.threads);  // the initial equilibrium runs on the threads too
+  if (fresh) {
     const Grid& g = model->continuum().grid();
     log->info("grid {} x {} x {} cells, h = {:g} d, hy = {:g} d; c_p = {:.4g} d/tau, dt = {:.4g} tau", g.nx, g.ny,
               g.nz, g.h, g.hy, model->continuum().wave_speed(), model->continuum().dt());
@@ -89,7 +91,6 @@ void run_model(const RunOptions& o, const Scene& scene, RunSummary& summary, std
     log->info("initial equilibrium: {} relaxation steps, bulk residual {:.3g} ({}), {:.3g} s", relax.steps,
               relax.residual, relax.converged ? "converged" : "NOT converged", relax_clock.seconds());
   }
-  model->set_threads(o.threads);
   const ContinuumSolver& solver = model->continuum();
   const Grid& g = solver.grid();
   const double start = model->time();  // 0, or the restored checkpoint's time

@@ -88,10 +88,10 @@ Daemon::~Daemon() {
 void Daemon::build_model(std::unique_ptr<RunModel> restored) {
   auto log = logger("model");
   const auto start = Clock::now();
-  if (restored) {
-    model_ = std::move(restored);
-  } else {
-    model_ = make_run_model(scene_);
+  const bool fresh = !restored;  // else restored from a checkpoint, already past its equilibrium
+  model_ = fresh ? make_run_model(scene_) : std::move(restored);
+  model_->set_threads(options_.threads);  // the initial equilibrium runs on the threads too
+  if (fresh) {
     const Grid& g = model_->continuum().grid();
     log->info("grid {} x {} x {} cells, h = {:g} d, hy = {:g} d; dt = {:.4g} tau", g.nx, g.ny, g.nz, g.h, g.hy,
               model_->continuum().dt());
@@ -99,7 +99,6 @@ void Daemon::build_model(std::unique_ptr<RunModel> restored) {
     log->info("initial equilibrium: {} relaxation steps, residual {:.3g}, model ready in {:.3g} s", relax.steps,
               relax.residual, std::chrono::duration<double>(Clock::now() - start).count());
   }
-  model_->set_threads(options_.threads);
   // Checkpoints count from the model's start (0 after a reset, or the checkpoint's time).
   if (options_.checkpoint_every > 0)
     checkpoints_ = std::make_unique<Checkpointer>(options_.checkpoint_every, options_.checkpoint_dir,

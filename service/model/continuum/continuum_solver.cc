@@ -171,7 +171,9 @@ void ContinuumSolver::recompute_fill() { fill_from_level_set(grid_, state_.level
 
 void ContinuumSolver::mark_stress_cells() {
   stress_cell_.resize(grid_.cells());
-  for (size_t c = 0; c < grid_.cells(); ++c) stress_cell_[c] = carries_stress(c);
+  for_cell_blocks([&](size_t first, size_t end) {
+    for (size_t c = first; c < end; ++c) stress_cell_[c] = carries_stress(c);
+  });
 }
 
 void ContinuumSolver::compute_node_mass() {
@@ -180,16 +182,20 @@ void ContinuumSolver::compute_node_mass() {
   const double volume = g.cell_volume();
   std::vector<double>& share = cell_share_;  // 1/8 of the cell's mass, m
   share.resize(g.cells());
-  for (size_t c = 0; c < g.cells(); ++c) share[c] = kSolidDensity * state_.phi[c] * state_.fill[c] * volume / 8.0;
+  for_cell_blocks([&](size_t first, size_t end) {
+    for (size_t c = first; c < end; ++c) share[c] = kSolidDensity * state_.phi[c] * state_.fill[c] * volume / 8.0;
+  });
   if (g.ny == 1) {  // plane: each of the 4 nodes is a y-pair of corners, 2 shares
-    for (int k = 0; k <= g.nz; ++k)
-      for (int i = 0; i <= g.nx; ++i) {
-        double sum = 0.0;
-        for_plane_node_cells(g, i, k, [&](size_t c, int) {
-          if (share[c] > 0) sum += 2.0 * share[c];
-        });
-        mass[g.node(i, 0, k)] = sum;
-      }
+    for_row_blocks(g.nz + 1, g.nx + 1, [&](int k_first, int k_end) {
+      for (int k = k_first; k < k_end; ++k)
+        for (int i = 0; i <= g.nx; ++i) {
+          double sum = 0.0;
+          for_plane_node_cells(g, i, k, [&](size_t c, int) {
+            if (share[c] > 0) sum += 2.0 * share[c];
+          });
+          mass[g.node(i, 0, k)] = sum;
+        }
+    });
     return;
   }
   std::fill(mass.begin(), mass.end(), 0.0);
@@ -244,13 +250,25 @@ void ContinuumSolver::update_time_step(bool forced) {
 // ---------------------------------------------------------------- phases
 
 template <class Task>
-void ContinuumSolver::for_cell_blocks(const Task& task) {
-  // Every cell computes alone: one range on this thread, or fixed blocks on the pool.
+[[gnu::flatten]] void ContinuumSolver::for_blocks_of(size_t n, size_t block, const Task& task) {
+  // Every index computes alone: one range on this thread (flatten: the loop
+  // inlined here, as it was before it had a pool), or fixed blocks on the pool.
   if (!pool_) {
-    task(size_t(0), grid_.cells());
+    task(size_t(0), n);
     return;
   }
-  for_ranges(pool_, grid_.cells(), kCellBlock, task);
+  for_ranges(pool_, n, block, task);
+}
+
+template <class Task>
+void ContinuumSolver::for_cell_blocks(const Task& task) {
+  for_blocks_of(grid_.cells(), kCellBlock, task);
+}
+
+template <class Task>
+void ContinuumSolver::for_row_blocks(int rows, size_t row_size, const Task& task) {
+  for_blocks_of(size_t(rows), std::max<size_t>(1, kCellBlock / row_size),
+                [&](size_t first, size_t end) { task(int(first), int(end)); });
 }
 
 void ContinuumSolver::update_velocity(bool frozen) {
@@ -270,29 +288,35 @@ void ContinuumSolver::update_velocity(bool frozen) {
       if (stress_cell_[c])
         force_terms_[c] = plane_force_terms(&state_.stress[6 * c], &state_.viscous_stress[6 * c], scale);
     };
-    const size_t cells = g.cells();
-    for (size_t c = 0; c + 1 < cells; c += 2) {
-      const DoublePair scale = -(volume * load_pair(&state_.fill[c])) / (2.0 * g.h);
-      terms(c, scale[0]);
-      terms(c + 1, scale[1]);
-    }
-    if (cells % 2) terms(cells - 1, -(volume * state_.fill[cells - 1]) / (2.0 * g.h));
-    for (int k = 0; k <= g.nz; ++k)
-      for (int i = 0; i <= g.nx; ++i) {
-        // Components x and y summed as a pair, z alone (kept in registers).
-        DoublePair f_xy = make_pair_of(0.0, 0.0);
-        double f_z = 0.0;
-        for_plane_node_cells(g, i, k, [&](size_t c, int corner) {
-          if (!stress_cell_[c]) return;
-          const PlaneForceTerms& t = force_terms_[c];
-          const DoublePair gx = load_pair(t.gx), gz = load_pair(t.gz);
-          f_xy += (corner & 1 ? gx : -gx) + (corner & 2 ? gz : -gz);
-          f_z += plane_corner_force(t, corner, 2);
-        });
-        const size_t n = g.node(i, 0, k);
-        store_pair(&force[3 * n], f_xy);
-        force[3 * n + 2] = f_z - mass[n] * gravity;
+    // Blocks of an even size, so each pair of cells stays in one block.
+    static_assert(kCellBlock % 2 == 0);
+    for_cell_blocks([&](size_t first, size_t end) {
+      size_t c = first;
+      for (; c + 1 < end; c += 2) {
+        const DoublePair scale = -(volume * load_pair(&state_.fill[c])) / (2.0 * g.h);
+        terms(c, scale[0]);
+        terms(c + 1, scale[1]);
       }
+      if (c < end) terms(c, -(volume * state_.fill[c]) / (2.0 * g.h));
+    });
+    for_row_blocks(g.nz + 1, g.nx + 1, [&](int k_first, int k_end) {
+      for (int k = k_first; k < k_end; ++k)
+        for (int i = 0; i <= g.nx; ++i) {
+          // Components x and y summed as a pair, z alone (kept in registers).
+          DoublePair f_xy = make_pair_of(0.0, 0.0);
+          double f_z = 0.0;
+          for_plane_node_cells(g, i, k, [&](size_t c, int corner) {
+            if (!stress_cell_[c]) return;
+            const PlaneForceTerms& t = force_terms_[c];
+            const DoublePair gx = load_pair(t.gx), gz = load_pair(t.gz);
+            f_xy += (corner & 1 ? gx : -gx) + (corner & 2 ? gz : -gz);
+            f_z += plane_corner_force(t, corner, 2);
+          });
+          const size_t n = g.node(i, 0, k);
+          store_pair(&force[3 * n], f_xy);
+          force[3 * n + 2] = f_z - mass[n] * gravity;
+        }
+    });
   } else {
     std::fill(force.begin(), force.end(), 0.0);
     for (int k = 0; k < g.nz; ++k)
@@ -313,7 +337,8 @@ void ContinuumSolver::update_velocity(bool frozen) {
     convection_.resize(3 * g.nodes());
     const size_t plane = size_t(g.nx + 1) * g.ny;
     const DoublePair spacing_xz = make_pair_of(g.h, g.h);
-    for (int k = 0; k <= g.nz; ++k)
+    for_row_blocks(g.nz + 1, plane, [&](int k_first, int k_end) {
+    for (int k = k_first; k < k_end; ++k)
       for (int j = 0; j < g.ny; ++j)
         for (int i = 0; i <= g.nx; ++i) {
           const size_t n = g.node(i, j, k);
@@ -345,22 +370,25 @@ void ContinuumSolver::update_velocity(bool frozen) {
             for (int q = 0; q < 3; ++q) conv[q] += un[1] * (num_y[q] / g.hy);
           }
         }
+    });
   }
 
   // u += dt (f / m - (u.grad)u), the x and y components divided as a pair.
-  for (size_t n = 0; n < g.nodes(); ++n) {
-    double* un = &state_.velocity[3 * n];
-    const double m = mass[n];
-    if (m <= mass_floor_) {
-      un[0] = un[1] = un[2] = 0.0;
-      continue;
+  for_blocks_of(g.nodes(), kCellBlock, [&](size_t first, size_t end) {
+    for (size_t n = first; n < end; ++n) {
+      double* un = &state_.velocity[3 * n];
+      const double m = mass[n];
+      if (m <= mass_floor_) {
+        un[0] = un[1] = un[2] = 0.0;
+        continue;
+      }
+      const double* f = &force[3 * n];
+      const DoublePair conv_xy = frozen ? make_pair_of(0.0, 0.0) : load_pair(&convection_[3 * n]);
+      const double conv_z = frozen ? 0.0 : convection_[3 * n + 2];
+      store_pair(un, load_pair(un) + dt * (load_pair(f) / m - conv_xy));
+      un[2] += dt * (f[2] / m - conv_z);
     }
-    const double* f = &force[3 * n];
-    const DoublePair conv_xy = frozen ? make_pair_of(0.0, 0.0) : load_pair(&convection_[3 * n]);
-    const double conv_z = frozen ? 0.0 : convection_[3 * n + 2];
-    store_pair(un, load_pair(un) + dt * (load_pair(f) / m - conv_xy));
-    un[2] += dt * (f[2] / m - conv_z);
-  }
+  });
 }
 
 void ContinuumSolver::damp_hourglass() {
@@ -378,18 +406,23 @@ void ContinuumSolver::damp_hourglass() {
     const std::vector<double>& mass = state_.node_mass;
     std::vector<double>& share = cell_share_;
     share.resize(g.cells());
-    for (size_t c = 0; c < g.cells(); ++c) share[c] = kSolidDensity * state_.phi[c] * state_.fill[c] * volume / 8.0;
+    for_cell_blocks([&](size_t first, size_t end) {
+      for (size_t c = first; c < end; ++c) share[c] = kSolidDensity * state_.phi[c] * state_.fill[c] * volume / 8.0;
+    });
     std::vector<double>& delta = hourglass_scratch_;
     if (g.ny == 1) {
       // Plane: each cell's mode from the velocities before any change, then
       // each free node sums its cells' (+-mode, for_plane_node_cells) and moves.
       delta.resize(3 * g.cells());
-      for (int k = 0; k < g.nz; ++k)
-        for (int i = 0; i < g.nx; ++i) {
-          const size_t c = g.cell(i, 0, k);
-          if (share[c] > 0) plane_hourglass_mode(g, state_.velocity, i, k, 2.0 * share[c], &delta[3 * c]);
-        }
-      for (int k = 0; k <= g.nz; ++k)
+      for_row_blocks(g.nz, g.nx, [&](int k_first, int k_end) {
+        for (int k = k_first; k < k_end; ++k)
+          for (int i = 0; i < g.nx; ++i) {
+            const size_t c = g.cell(i, 0, k);
+            if (share[c] > 0) plane_hourglass_mode(g, state_.velocity, i, k, 2.0 * share[c], &delta[3 * c]);
+          }
+      });
+      for_row_blocks(g.nz + 1, g.nx + 1, [&](int k_first, int k_end) {
+      for (int k = k_first; k < k_end; ++k)
         for (int i = 0; i <= g.nx; ++i) {
           const size_t n = g.node(i, 0, k);
           if (mass[n] <= mass_floor_ || constrained[n]) continue;
@@ -412,6 +445,7 @@ void ContinuumSolver::damp_hourglass() {
           store_pair(u, load_pair(u) - alpha * d_xy / mass[n]);
           u[2] -= alpha * d_z / mass[n];
         }
+      });
       return;
     }
     delta.assign(3 * g.nodes(), 0.0);
@@ -477,7 +511,9 @@ void ContinuumSolver::apply_constraints() {
   for (int layer = 0; layer < 2; ++layer) {
     std::vector<char>& next = next_has_mass_;
     next = has;
-    for (int k = 0; k <= g.nz; ++k)
+    // Each node reads the nodes holding mass (has) and writes only itself, if it holds none.
+    for_row_blocks(g.nz + 1, size_t(g.nx + 1) * g.ny, [&](int k_first, int k_end) {
+    for (int k = k_first; k < k_end; ++k)
       for (int j = 0; j < g.ny; ++j)
         for (int i = 0; i <= g.nx; ++i) {
           const size_t n = g.node(i, j, k);
@@ -504,6 +540,7 @@ void ContinuumSolver::apply_constraints() {
           for (int q = 0; q < 3; ++q) state_.velocity[3 * n + q] = sum[q];
           next[n] = 1;
         }
+    });
     has.swap(next);
   }
 }
@@ -519,8 +556,8 @@ void ContinuumSolver::trial_stress(bool frozen) {
   const double dt = state_.dt;
   mark_stress_cells();
   if (!frozen) {
-    cell_velocities(g, state_.velocity, cell_velocity_);
-    advect_upwind(g, cell_velocity_, dt, 6, state_.stress, &stress_cell_, stress_before_advection_);
+    cell_velocities(g, state_.velocity, cell_velocity_, pool_);
+    advect_upwind(g, cell_velocity_, dt, 6, state_.stress, &stress_cell_, stress_before_advection_, pool_);
   }
   rotated_.resize(g.cells());
   trial_.resize(g.cells());
@@ -674,7 +711,7 @@ void ContinuumSolver::transport() {
   plate_before_ = solid_fraction_;
   // The surface and the plate move first (level_set_before_ gets the old level
   // set); phi then follows the solid volume.
-  advect_upwind(g, cell_velocity_, dt, 1, state_.level_set, nullptr, level_set_before_);
+  advect_upwind(g, cell_velocity_, dt, 1, state_.level_set, nullptr, level_set_before_, pool_);
   if ((state_.step + 1) % scene_.numerics.reinit_every == 0) reinitialize_level_set(g, state_.level_set);
   update_solid_fraction();
   recompute_fill();

@@ -60,16 +60,16 @@ class ContinuumSolver {
   /// Steps until time() == t: the last steps are shortened to land on it.
   void advance_to(double t);
 
-  /// Grids smaller than this run their per-cell loops on the calling thread
-  /// even with a pool: the hand-off costs what the loop saves (silo_seed,
-  /// 1,680 cells: stress phase 0.26 s at 1 thread, 0.33 at 2; 6,720 cells:
-  /// 0.76 and 0.74-0.86 s). With the spinning hand-off (worker_pool.hh) the
-  /// 1,680 cells still gain nothing (0.21 s against 0.23).
-  static constexpr size_t kMinCellsForPool = 16384;
-  /// The threads of the per-cell loops (elastic trial, plastic update) of
-  /// grids with at least min_cells cells: null runs them on the calling
-  /// thread. Not owned; the bits of every result are the same for any pool
-  /// (each cell computes alone, blocks fixed by the grid).
+  /// Grids smaller than this run their per-cell and per-node loops on the
+  /// calling thread even with a pool: the hand-off costs what the loop saves.
+  /// silo_w40 (320 cells) at 2 threads: velocity phase 0.0065 s on one thread,
+  /// 0.0081 s on the pool; silo_seed (1,680 cells) continuum alone: 0.034 and
+  /// 0.026 s, the stress phase 0.094 and 0.054 s.
+  static constexpr size_t kMinCellsForPool = 1024;
+  /// The threads of the continuum's loops over cells and nodes of grids with
+  /// at least min_cells cells: null runs them on the calling thread. Not
+  /// owned; the bits of every result are the same for any pool (each cell or
+  /// node computes alone, blocks fixed by the grid).
   void set_pool(WorkerPool* pool, size_t min_cells = kMinCellsForPool) {
     pool_ = grid_.cells() >= min_cells ? pool : nullptr;
   }
@@ -187,10 +187,20 @@ class ContinuumSolver {
   /// uniform strain rate) are untouched; wall nodes are left to their constraint.
   void damp_hourglass();
 
-  /// task(first, end) over the cells: blocks of kCellBlock cells on pool_, or
-  /// all cells in one call on this thread (no pool), so the loop inlines.
+  /// task(first, end) over [0, n) in blocks of `block` on pool_, or all of
+  /// [0, n) in one call on this thread (no pool), so the loop inlines. Every
+  /// loop given to it writes each index's own outputs only (gather form), so
+  /// the bits do not depend on the blocks or the threads.
+  template <class Task>
+  void for_blocks_of(size_t n, size_t block, const Task& task);
+  /// task(first, end) over the cells, blocks of kCellBlock cells.
   template <class Task>
   void for_cell_blocks(const Task& task);
+  /// task(k_first, k_end) over rows k of `rows` rows of `row_size` items each
+  /// (the cell rows: nz of nx; the node rows: nz + 1 of nx + 1; plane grids),
+  /// about kCellBlock items per block.
+  template <class Task>
+  void for_row_blocks(int rows, size_t row_size, const Task& task);
 
   Scene scene_;
   Grid grid_;

@@ -14,18 +14,38 @@ std::vector<double> cell_velocities(const Grid& g, const std::vector<double>& no
   return out;
 }
 
-void cell_velocities(const Grid& g, const std::vector<double>& node_velocity, std::vector<double>& out) {
+namespace {
+/// Cells per block of the threaded loops (about; whole rows of a grid).
+constexpr size_t kCellBlock = 256;
+
+/// task(k_first, k_end) over the cell rows k (nx ny cells each) in blocks of
+/// about kCellBlock cells on `pool`, or all rows in one call (no pool).
+template <class Task>
+void for_cell_rows(const Grid& g, WorkerPool* pool, const Task& task) {
+  if (!pool) {
+    task(0, g.nz);
+    return;
+  }
+  const size_t rows_per_block = std::max<size_t>(1, kCellBlock / (size_t(g.nx) * g.ny));
+  for_ranges(pool, size_t(g.nz), rows_per_block, [&](size_t first, size_t end) { task(int(first), int(end)); });
+}
+}  // namespace
+
+void cell_velocities(const Grid& g, const std::vector<double>& node_velocity, std::vector<double>& out,
+                     WorkerPool* pool) {
   out.resize(3 * g.cells());
   if (g.ny == 1) {  // plane: the mean of the 4 nodes, each a y-pair of corners (x and y as a pair)
     const double* v = node_velocity.data();
-    for (int k = 0; k < g.nz; ++k)
-      for (int i = 0; i < g.nx; ++i) {
-        const auto n = plane_corners(g, i, k);
-        double* u = &out[3 * g.cell(i, 0, k)];
-        store_pair(u, 0.25 * ((load_pair(&v[3 * n[0]]) + load_pair(&v[3 * n[1]])) +
-                              (load_pair(&v[3 * n[2]]) + load_pair(&v[3 * n[3]]))));
-        u[2] = 0.25 * ((v[3 * n[0] + 2] + v[3 * n[1] + 2]) + (v[3 * n[2] + 2] + v[3 * n[3] + 2]));
-      }
+    for_cell_rows(g, pool, [&](int k_first, int k_end) {
+      for (int k = k_first; k < k_end; ++k)
+        for (int i = 0; i < g.nx; ++i) {
+          const auto n = plane_corners(g, i, k);
+          double* u = &out[3 * g.cell(i, 0, k)];
+          store_pair(u, 0.25 * ((load_pair(&v[3 * n[0]]) + load_pair(&v[3 * n[1]])) +
+                                (load_pair(&v[3 * n[2]]) + load_pair(&v[3 * n[3]]))));
+          u[2] = 0.25 * ((v[3 * n[0] + 2] + v[3 * n[1] + 2]) + (v[3 * n[2] + 2] + v[3 * n[3] + 2]));
+        }
+    });
     return;
   }
   for (int k = 0; k < g.nz; ++k)
@@ -40,7 +60,8 @@ void cell_velocities(const Grid& g, const std::vector<double>& node_velocity, st
 }
 
 void advect_upwind(const Grid& g, const std::vector<double>& cell_velocity, double dt, int components,
-                   std::vector<double>& field, const std::vector<char>* active_cells, std::vector<double>& old) {
+                   std::vector<double>& field, const std::vector<char>* active_cells, std::vector<double>& old,
+                   WorkerPool* pool) {
   // The old field moves to `old` and `field` is written anew, every cell (no copy of the whole field).
   old.swap(field);
   field.resize(old.size());
@@ -48,7 +69,8 @@ void advect_upwind(const Grid& g, const std::vector<double>& cell_velocity, doub
   const char* active = active_cells ? active_cells->data() : nullptr;
   auto is_active = [active](size_t c) { return !active || active[c]; };
   const DoublePair spacing_xz = make_pair_of(g.h, g.h);
-  for (int k = 0; k < g.nz; ++k)
+  for_cell_rows(g, pool, [&](int k_first, int k_end) {
+  for (int k = k_first; k < k_end; ++k)
     for (int j = 0; j < g.ny; ++j) {
       const size_t row = g.cell(0, j, k);
       // The rows beside in y (periodic) and z (none beyond the base or the top).
@@ -85,6 +107,7 @@ void advect_upwind(const Grid& g, const std::vector<double>& cell_velocity, doub
           update(std::false_type{});
       }
     }
+  });
 }
 
 PhiTransportResult advect_phi(const Grid& g, const std::vector<double>& node_velocity, const PhiTransportInput& in,

@@ -10,22 +10,27 @@
 
 #include "model/clamp_tally.hh"
 #include "model/grid.hh"
+#include "model/worker_pool.hh"
 
 namespace granflow {
 
 /// Velocity at every cell centre, from the node velocities (3 per cell).
 std::vector<double> cell_velocities(const Grid& g, const std::vector<double>& node_velocity);
-/// The same into `out` (resized to 3 per cell).
-void cell_velocities(const Grid& g, const std::vector<double>& node_velocity, std::vector<double>& out);
+/// The same into `out` (resized to 3 per cell), cell rows in blocks on `pool`
+/// (null: this thread; the same bits either way).
+void cell_velocities(const Grid& g, const std::vector<double>& node_velocity, std::vector<double>& out,
+                     WorkerPool* pool = nullptr);
 
 /// Upwind advection of a cell field with `components` values per cell over dt,
 /// using the old field for the differences: on return `old` (the caller's
 /// scratch, swapped with `field`) holds the field before the step. Only cells
 /// where active[c] != 0 change (every cell when `active` is null); a neighbour
 /// that is outside the grid or not active counts as equal to the cell (no
-/// gradient across it).
+/// gradient across it). Cell rows in blocks on `pool` (null: this thread; the
+/// same bits either way).
 void advect_upwind(const Grid& g, const std::vector<double>& cell_velocity, double dt, int components,
-                   std::vector<double>& field, const std::vector<char>* active, std::vector<double>& old);
+                   std::vector<double>& field, const std::vector<char>* active, std::vector<double>& old,
+                   WorkerPool* pool = nullptr);
 
 /// What advect_phi needs besides the velocity: per cell, before and after
 /// this step's level-set advection and plate move.
