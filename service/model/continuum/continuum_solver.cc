@@ -250,7 +250,7 @@ void ContinuumSolver::update_time_step(bool forced) {
 // ---------------------------------------------------------------- phases
 
 template <class Task>
-[[gnu::flatten]] void ContinuumSolver::for_blocks_of(size_t n, size_t block, const Task& task) {
+[[gnu::flatten]] void ContinuumSolver::for_blocks_of(size_t n, size_t block, const Task& task) const {
   // Every index computes alone: one range on this thread (flatten: the loop
   // inlined here, as it was before it had a pool), or fixed blocks on the pool.
   if (!pool_) {
@@ -261,12 +261,12 @@ template <class Task>
 }
 
 template <class Task>
-void ContinuumSolver::for_cell_blocks(const Task& task) {
+void ContinuumSolver::for_cell_blocks(const Task& task) const {
   for_blocks_of(grid_.cells(), kCellBlock, task);
 }
 
 template <class Task>
-void ContinuumSolver::for_row_blocks(int rows, size_t row_size, const Task& task) {
+void ContinuumSolver::for_row_blocks(int rows, size_t row_size, const Task& task) const {
   for_blocks_of(size_t(rows), std::max<size_t>(1, kCellBlock / row_size),
                 [&](size_t first, size_t end) { task(int(first), int(end)); });
 }
@@ -801,8 +801,14 @@ void ContinuumSolver::check_solution() const {
 
 double ContinuumSolver::bulk_residual() const {
   const Grid& g = grid_;
-  double worst = 0;
-  for (int k = 1; k < g.nz; ++k)
+  // The largest over each block of node rows (interior rows 1 .. nz - 1), then
+  // over the blocks: a maximum, whatever the order.
+  const size_t row_size = size_t(g.nx + 1) * g.ny, blocks_at_most = size_t(g.nz) + 1;
+  std::vector<double>& worst_of_block = residual_scratch_;
+  worst_of_block.assign(blocks_at_most, 0.0);
+  for_row_blocks(g.nz, row_size, [&](int k_first, int k_end) {
+  double worst = 0;  // written to its slot once (slots of two threads share a cache line)
+  for (int k = std::max(k_first, 1); k < k_end; ++k)
     for (int j = 0; j < g.ny; ++j)
       for (int i = 1; i < g.nx; ++i) {
         if (boundaries_.is_constrained(state_, i, k)) continue;
@@ -820,7 +826,9 @@ double ContinuumSolver::bulk_residual() const {
         const double* f = &state_.force[3 * n];
         worst = std::max(worst, std::sqrt(f[0] * f[0] + f[1] * f[1] + f[2] * f[2]) / weight);
       }
-  return worst;
+  worst_of_block[size_t(k_first)] = worst;
+  });
+  return *std::max_element(worst_of_block.begin(), worst_of_block.end());
 }
 
 // ---------------------------------------------------------------- coupling

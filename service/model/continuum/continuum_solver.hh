@@ -192,15 +192,15 @@ class ContinuumSolver {
   /// loop given to it writes each index's own outputs only (gather form), so
   /// the bits do not depend on the blocks or the threads.
   template <class Task>
-  void for_blocks_of(size_t n, size_t block, const Task& task);
+  void for_blocks_of(size_t n, size_t block, const Task& task) const;
   /// task(first, end) over the cells, blocks of kCellBlock cells.
   template <class Task>
-  void for_cell_blocks(const Task& task);
+  void for_cell_blocks(const Task& task) const;
   /// task(k_first, k_end) over rows k of `rows` rows of `row_size` items each
   /// (the cell rows: nz of nx; the node rows: nz + 1 of nx + 1; plane grids),
   /// about kCellBlock items per block.
   template <class Task>
-  void for_row_blocks(int rows, size_t row_size, const Task& task);
+  void for_row_blocks(int rows, size_t row_size, const Task& task) const;
 
   Scene scene_;
   Grid grid_;
@@ -210,6 +210,7 @@ class ContinuumSolver {
   Boundaries boundaries_;
   ContinuumState state_;
   PhaseTimings timings_;
+  mutable std::vector<double> residual_scratch_;  ///< bulk_residual's largest per block of node rows
   std::vector<double> solid_fraction_;  ///< per cell, inside the plate
   std::vector<double> cell_velocity_;  ///< cell-centre velocity of this step, 3 per cell (update_stress)
   std::vector<char> stress_cell_;      ///< per cell: carries_stress(c), refreshed by mark_stress_cells()
