@@ -21,9 +21,9 @@ inline void cpu_relax() {
 
 }  // namespace
 
-WorkerPool::WorkerPool(int threads) {
+WorkerPool::WorkerPool(int threads) : shares_(std::make_unique<Share[]>(size_t(threads))) {
   VERIFY(threads >= 1, "a worker pool needs at least one thread");
-  for (int t = 1; t < threads; ++t) workers_.emplace_back([this] { work(); });
+  for (int t = 1; t < threads; ++t) workers_.emplace_back([this, t] { work(t); });
 }
 
 WorkerPool::~WorkerPool() {
@@ -41,13 +41,15 @@ int WorkerPool::hardware_threads() {
   return n > 0 ? int(n) : 1;
 }
 
-void WorkerPool::drain() {
+void WorkerPool::drain_share(int share, std::uint64_t generation) {
+  std::atomic<std::uint64_t>& word_of_share = shares_[size_t(share)].word;
   for (;;) {
-    std::uint64_t word = job_.load(std::memory_order_acquire);
-    const std::uint64_t next = word & kCountMask, blocks = (word >> kCountBits) & kCountMask;
-    if (next >= blocks) return;  // every block of this job is taken
+    std::uint64_t word = word_of_share.load(std::memory_order_acquire);
+    if ((word >> (2 * kCountBits)) != generation) return;  // a later job: this one's blocks are all done
+    const std::uint64_t next = word & kCountMask, end = (word >> kCountBits) & kCountMask;
+    if (next >= end) return;  // every block of this share is taken
     // Fails if another thread took this block or a new job replaced the word.
-    if (!job_.compare_exchange_weak(word, word + 1, std::memory_order_acq_rel)) continue;
+    if (!word_of_share.compare_exchange_weak(word, word + 1, std::memory_order_acq_rel)) continue;
     try {
       (*task_)(size_t(next));
     } catch (...) {
@@ -57,6 +59,11 @@ void WorkerPool::drain() {
     }
     done_.fetch_add(1, std::memory_order_release);
   }
+}
+
+void WorkerPool::drain(int self, std::uint64_t generation) {
+  const int n = threads();
+  for (int s = 0; s < n; ++s) drain_share((self + s) % n, generation);
 }
 
 bool WorkerPool::wait_for_job(std::uint64_t seen) {
@@ -78,11 +85,11 @@ bool WorkerPool::wait_for_job(std::uint64_t seen) {
   return !stop_.load();
 }
 
-void WorkerPool::work() {
+void WorkerPool::work(int self) {
   std::uint64_t seen = 0;
   while (wait_for_job(seen)) {
     seen = generation_.load(std::memory_order_acquire);
-    drain();
+    drain(self, share_generation(seen));
   }
 }
 
@@ -96,14 +103,22 @@ void WorkerPool::for_blocks(size_t blocks, const std::function<void(size_t)>& ta
   // thread still trying to claim one of them fails on the new word.
   task_ = &task;
   done_.store(0, std::memory_order_relaxed);
-  const std::uint64_t generation = (job_.load(std::memory_order_relaxed) >> (2 * kCountBits)) + 1;
-  job_.store((generation << (2 * kCountBits)) | (std::uint64_t(blocks) << kCountBits), std::memory_order_release);
-  generation_.fetch_add(1);  // sequentially consistent: before sleeping_ is read
+  // The shares of the next generation (the words hold its low kGenerationBits
+  // bits: they wrap, and a job that many jobs old is long done), then the
+  // generation itself, which wakes the workers.
+  const std::uint64_t generation = generation_.load(std::memory_order_relaxed) + 1;
+  const size_t n = size_t(threads());
+  for (size_t t = 0; t < n; ++t) {
+    const std::uint64_t first = t * blocks / n, end = (t + 1) * blocks / n;
+    shares_[t].word.store((share_generation(generation) << (2 * kCountBits)) | (end << kCountBits) | first,
+                          std::memory_order_release);
+  }
+  generation_.store(generation);  // sequentially consistent: before sleeping_ is read
   if (sleeping_.load() > 0) {
     std::lock_guard<std::mutex> lock(mutex_);
     wake_.notify_all();
   }
-  drain();
+  drain(0, share_generation(generation));
   for (int spin = 0; done_.load(std::memory_order_acquire) < blocks; ++spin)
     if (spin < 4096) cpu_relax();
     else std::this_thread::yield();

@@ -9,10 +9,17 @@
 // not depend on threads().
 //
 // The hand-off is built for many short loops (the continuum's per-cell loops
-// take tens of microseconds): a job is one atomic word (its generation, its
-// block count and the next block), a block is claimed by a compare-exchange
-// that fails once the job has changed, and the caller returns when all blocks
-// are done (no lock on the way, and no wait for a worker that took no block).
+// take tens of microseconds): a job gives each thread a contiguous share of
+// the blocks (thread t: blocks [t B / T, (t + 1) B / T)), one atomic word per
+// share (the job's generation, the share's end and its next block). A thread
+// takes its own share first, then what is left of the others'; a block is
+// claimed by a compare-exchange that fails once the job has changed, and the
+// caller returns when all blocks are done (no lock on the way, and no wait
+// for a worker that took no block). With the shares, the same thread
+// usually runs the same blocks job after job, so the data a loop writes is
+// in the cache of the core that reads it in the next loop: on a machine
+// whose two cores share no cache, handing the blocks out in order made the
+// continuum's short loops slower on 2 threads than on one.
 // Between jobs a worker spins for kSpinMicroseconds, then sleeps on a
 // condition variable until the next job (a silo at rest costs no core).
 #pragma once
@@ -23,6 +30,7 @@
 #include <cstdint>
 #include <exception>
 #include <functional>
+#include <memory>
 #include <mutex>
 #include <thread>
 #include <vector>
@@ -50,21 +58,34 @@ class WorkerPool {
   static constexpr int kSpinMicroseconds = 100;
 
  private:
-  /// Claims and runs blocks of the job it was called for until none is left.
-  void drain();
-  void work();
+  /// Claims and runs blocks of the job of `generation`, from the share of
+  /// thread `self` first, then from the others', until none is left.
+  void drain(int self, std::uint64_t generation);
+  /// Claims and runs the blocks of one share while the job is `generation`.
+  void drain_share(int share, std::uint64_t generation);
+  void work(int self);
   /// Waits for a generation other than `seen` (spinning, then asleep); false: stop.
   bool wait_for_job(std::uint64_t seen);
 
-  // The job word: generation (bits 40-63), block count (20-39), next block (0-19).
+  // A share's word: generation (bits 40-63), end of the share (20-39), next block (0-19).
   static constexpr int kCountBits = 20;
   static constexpr std::uint64_t kCountMask = (std::uint64_t(1) << kCountBits) - 1;
+  static constexpr int kGenerationBits = 64 - 2 * kCountBits;
+  /// A generation as a share's word holds it.
+  static std::uint64_t share_generation(std::uint64_t generation) {
+    return generation & ((std::uint64_t(1) << kGenerationBits) - 1);
+  }
+
+  /// One share's word, alone in its cache line (the threads claim from their own).
+  struct alignas(64) Share {
+    std::atomic<std::uint64_t> word{0};
+  };
 
   std::vector<std::thread> workers_;
+  std::unique_ptr<Share[]> shares_;           ///< one per thread: the calling thread's is 0
   const std::function<void(size_t)>* task_ = nullptr;  ///< the current job's task (stable while a block runs)
-  std::atomic<std::uint64_t> job_{0};         ///< the job word above
   std::atomic<size_t> done_{0};               ///< blocks of the current job finished
-  std::atomic<std::uint64_t> generation_{0};  ///< jobs published: a change wakes the workers
+  std::atomic<std::uint64_t> generation_{0};  ///< jobs published (and the stop): a change wakes the workers
   std::atomic<bool> stop_{false};
   std::exception_ptr error_;                  ///< the current job's first exception (under mutex_)
   // Sleeping workers.

@@ -60,18 +60,29 @@ class ContinuumSolver {
   /// Steps until time() == t: the last steps are shortened to land on it.
   void advance_to(double t);
 
-  /// Grids smaller than this run their per-cell and per-node loops on the
-  /// calling thread even with a pool: the hand-off costs what the loop saves.
-  /// silo_w40 (320 cells) at 2 threads: velocity phase 0.0065 s on one thread,
-  /// 0.0081 s on the pool; silo_seed (1,680 cells) continuum alone: 0.034 and
-  /// 0.026 s, the stress phase 0.094 and 0.054 s.
+  /// Grids smaller than this run their heavy per-cell loops (the elastic
+  /// trial and the plastic update, ~45 ns a cell) on the calling thread even
+  /// with a pool: the hand-off costs what the loop saves. silo_w40 (320
+  /// cells): slower on the pool; silo_seed (1,680 cells), 2 threads: the
+  /// stress phase 0.094 s on one thread, 0.054-0.082 s on the pool.
   static constexpr size_t kMinCellsForPool = 1024;
-  /// The threads of the continuum's loops over cells and nodes of grids with
-  /// at least min_cells cells: null runs them on the calling thread. Not
-  /// owned; the bits of every result are the same for any pool (each cell or
-  /// node computes alone, blocks fixed by the grid).
-  void set_pool(WorkerPool* pool, size_t min_cells = kMinCellsForPool) {
+  /// The same for the light loops (the velocity, constraint and advection
+  /// phases' gathers, 5-15 ns a cell or node). They gain on 2 threads only
+  /// where the two cores share a cache: on this project's 2-core machine,
+  /// whose cores at times do not, silo_seed's velocity phase (1,680 cells)
+  /// took 0.026 s on the pool against 0.034 s on one thread at one time and
+  /// 0.052 s at another; at 15,120 cells 0.222 against 0.211 s, at 42,000
+  /// 0.177 against 0.218 s (docs/benchmarks.md, session 10).
+  static constexpr size_t kMinCellsForLightLoops = 32768;
+  /// The threads of the continuum's loops over cells and nodes: the heavy
+  /// ones on grids of at least min_cells cells, the light ones on grids of at
+  /// least min_light_cells; null runs them on the calling thread. Not owned;
+  /// the bits of every result are the same for any pool (each cell or node
+  /// computes alone, blocks fixed by the grid).
+  void set_pool(WorkerPool* pool, size_t min_cells = kMinCellsForPool,
+                size_t min_light_cells = kMinCellsForLightLoops) {
     pool_ = grid_.cells() >= min_cells ? pool : nullptr;
+    light_pool_ = grid_.cells() >= min_light_cells ? pool : nullptr;
   }
 
   // --- boundary commands (take effect at the next step) ---
@@ -187,24 +198,28 @@ class ContinuumSolver {
   /// uniform strain rate) are untouched; wall nodes are left to their constraint.
   void damp_hourglass();
 
-  /// task(first, end) over [0, n) in blocks of `block` on pool_, or all of
+  /// task(first, end) over [0, n) in blocks of `block` on `pool`, or all of
   /// [0, n) in one call on this thread (no pool), so the loop inlines. Every
   /// loop given to it writes each index's own outputs only (gather form), so
   /// the bits do not depend on the blocks or the threads.
   template <class Task>
-  void for_blocks_of(size_t n, size_t block, const Task& task) const;
-  /// task(first, end) over the cells, blocks of kCellBlock cells.
+  void for_blocks_of(WorkerPool* pool, size_t n, size_t block, const Task& task) const;
+  /// task(first, end) over the cells, blocks of kCellBlock cells: a heavy loop (pool_).
+  template <class Task>
+  void for_heavy_cell_blocks(const Task& task) const;
+  /// The same for a light loop (light_pool_).
   template <class Task>
   void for_cell_blocks(const Task& task) const;
   /// task(k_first, k_end) over rows k of `rows` rows of `row_size` items each
   /// (the cell rows: nz of nx; the node rows: nz + 1 of nx + 1; plane grids),
-  /// about kCellBlock items per block.
+  /// about kCellBlock items per block: a light loop (light_pool_).
   template <class Task>
   void for_row_blocks(int rows, size_t row_size, const Task& task) const;
 
   Scene scene_;
   Grid grid_;
-  WorkerPool* pool_ = nullptr;  ///< threads of the per-cell loops (null: this thread)
+  WorkerPool* pool_ = nullptr;        ///< threads of the heavy per-cell loops (null: this thread)
+  WorkerPool* light_pool_ = nullptr;  ///< threads of the light loops (null: this thread)
   ElasticModuli moduli_;
   YieldLaw yield_;
   Boundaries boundaries_;
