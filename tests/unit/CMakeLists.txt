@@ -17,7 +17,6 @@ add_executable(granflow_unit_tests
   command_validation_test.cc
   shm_cleanup_test.cc
   worker_pool_test.cc
-  pool_tuner_test.cc
   plane_fold_test.cc
   equilibrium_damping_test.cc
   hdf5_abandon_test.cc)

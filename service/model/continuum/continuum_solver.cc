@@ -1,7 +1,6 @@
 #include "model/continuum/continuum_solver.hh"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <sstream>
 
@@ -262,13 +261,18 @@ template <class Task>
 }
 
 template <class Task>
-void ContinuumSolver::for_cell_blocks(const Task& task) const {
+void ContinuumSolver::for_heavy_cell_blocks(const Task& task) const {
   for_blocks_of(pool_, grid_.cells(), kCellBlock, task);
 }
 
 template <class Task>
+void ContinuumSolver::for_cell_blocks(const Task& task) const {
+  for_blocks_of(light_pool_, grid_.cells(), kCellBlock, task);
+}
+
+template <class Task>
 void ContinuumSolver::for_row_blocks(int rows, size_t row_size, const Task& task) const {
-  for_blocks_of(pool_, size_t(rows), std::max<size_t>(1, kCellBlock / row_size),
+  for_blocks_of(light_pool_, size_t(rows), std::max<size_t>(1, kCellBlock / row_size),
                 [&](size_t first, size_t end) { task(int(first), int(end)); });
 }
 
@@ -375,7 +379,7 @@ void ContinuumSolver::update_velocity(bool frozen) {
   }
 
   // u += dt (f / m - (u.grad)u), the x and y components divided as a pair.
-  for_blocks_of(pool_, g.nodes(), kCellBlock, [&](size_t first, size_t end) {
+  for_blocks_of(light_pool_, g.nodes(), kCellBlock, [&](size_t first, size_t end) {
     for (size_t n = first; n < end; ++n) {
       double* un = &state_.velocity[3 * n];
       const double m = mass[n];
@@ -557,8 +561,8 @@ void ContinuumSolver::trial_stress(bool frozen) {
   const double dt = state_.dt;
   mark_stress_cells();
   if (!frozen) {
-    cell_velocities(g, state_.velocity, cell_velocity_, pool_);
-    advect_upwind(g, cell_velocity_, dt, 6, state_.stress, &stress_cell_, stress_before_advection_, pool_);
+    cell_velocities(g, state_.velocity, cell_velocity_, light_pool_);
+    advect_upwind(g, cell_velocity_, dt, 6, state_.stress, &stress_cell_, stress_before_advection_, light_pool_);
   }
   rotated_.resize(g.cells());
   trial_.resize(g.cells());
@@ -621,7 +625,7 @@ void ContinuumSolver::trial_stress(bool frozen) {
   };
   cell_list_.resize(g.cells());
   rotation_pairs_.resize(15 * (g.cells() / 2 + 1));
-  for_cell_blocks([&](size_t first, size_t end) {
+  for_heavy_cell_blocks([&](size_t first, size_t end) {
     // The block's cells carrying stress, with their (i, j, k), in its own slots
     // of cell_list_; pair t / 2 is (t, t + 1), or (t, t) for a lone last cell.
     CellAt* cells = &cell_list_[first];
@@ -667,7 +671,7 @@ void ContinuumSolver::plastic_update() {
   const Grid& g = grid_;
   const double dt = state_.dt;
   const double damping_time = scene_.numerics.elastic_damping * g.h / wave_speed_, damping = damping_time / dt;
-  for_cell_blocks([&](size_t first, size_t end) {
+  for_heavy_cell_blocks([&](size_t first, size_t end) {
     for (size_t c = first; c < end; ++c) {
       double* stress = &state_.stress[6 * c];
       double* viscous = &state_.viscous_stress[6 * c];
@@ -712,7 +716,7 @@ void ContinuumSolver::transport() {
   plate_before_ = solid_fraction_;
   // The surface and the plate move first (level_set_before_ gets the old level
   // set); phi then follows the solid volume.
-  advect_upwind(g, cell_velocity_, dt, 1, state_.level_set, nullptr, level_set_before_, pool_);
+  advect_upwind(g, cell_velocity_, dt, 1, state_.level_set, nullptr, level_set_before_, light_pool_);
   if ((state_.step + 1) % scene_.numerics.reinit_every == 0) reinitialize_level_set(g, state_.level_set);
   update_solid_fraction();
   recompute_fill();
@@ -934,8 +938,6 @@ EquilibriumReport ContinuumSolver::relax_to_equilibrium() {
   EquilibriumDamping damping;  // adapted to the remaining motion (equilibrium_damping.hh)
   EquilibriumReport report;
   for (report.steps = 0; report.steps < scene_.numerics.relax_max_steps; ++report.steps) {
-    const auto started = std::chrono::steady_clock::now();
-    choose_pool();
     update_velocity(true);
     report.residual = bulk_residual();
     if (report.residual < scene_.numerics.relax_tolerance && report.steps > 0) {
@@ -948,7 +950,6 @@ EquilibriumReport ContinuumSolver::relax_to_equilibrium() {
     damping.remember(state_.velocity, state_.force);
     update_stress(true);
     check_solution();
-    record_step_time(started);
   }
   std::fill(state_.velocity.begin(), state_.velocity.end(), 0.0);
   state_.orifice_open = was_open;
@@ -964,16 +965,7 @@ EquilibriumReport ContinuumSolver::relax_to_equilibrium() {
   return report;
 }
 
-void ContinuumSolver::choose_pool() { pool_ = configured_pool_ && tuner_.pooled() ? configured_pool_ : nullptr; }
-
-void ContinuumSolver::record_step_time(std::chrono::steady_clock::time_point started) {
-  if (configured_pool_)
-    tuner_.record(std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count());
-}
-
 void ContinuumSolver::step(double until) {
-  const auto started = std::chrono::steady_clock::now();
-  choose_pool();
   {
     ScopedPhase phase(timings_, phase_commands_);
     update_time_step();
@@ -1017,7 +1009,6 @@ void ContinuumSolver::step(double until) {
     ScopedPhase phase(timings_, phase_checks_);
     check_solution();
   }
-  record_step_time(started);
 }
 
 void ContinuumSolver::advance_to(double t) {

@@ -11,7 +11,6 @@
 // set), checks; each a named, timed phase.
 #pragma once
 
-#include <chrono>
 #include <limits>
 #include <string>
 #include <vector>
@@ -23,7 +22,6 @@
 #include "model/grid.hh"
 #include "model/model_state.hh"
 #include "model/phase_timer.hh"
-#include "model/pool_tuner.hh"
 #include "model/scene.hh"
 #include "model/worker_pool.hh"
 #include "model/continuum/stress_update.hh"
@@ -62,18 +60,29 @@ class ContinuumSolver {
   /// Steps until time() == t: the last steps are shortened to land on it.
   void advance_to(double t);
 
-  /// Grids smaller than this run the continuum's loops on the calling thread
-  /// even with a pool: silo_w40 (320 cells) is slower on the pool at any time.
+  /// Grids smaller than this run their heavy per-cell loops (the elastic
+  /// trial and the plastic update, ~45 ns a cell) on the calling thread even
+  /// with a pool: the hand-off costs what the loop saves. silo_w40 (320
+  /// cells): slower on the pool; silo_seed (1,680 cells), 2 threads: the
+  /// stress phase 0.094 s on one thread, 0.054-0.082 s on the pool.
   static constexpr size_t kMinCellsForPool = 1024;
-  /// The threads of the continuum's loops over cells and nodes of grids with
-  /// at least min_cells cells (null: the calling thread). Each step (and each
-  /// pseudo-step of the initial equilibrium) runs them on the pool or on the
-  /// calling thread as a PoolTuner finds faster (pool_tuner.hh). Not owned;
-  /// the bits of every result are the same either way and for any pool (each
-  /// cell or node computes alone, blocks fixed by the grid).
-  void set_pool(WorkerPool* pool, size_t min_cells = kMinCellsForPool) {
-    configured_pool_ = grid_.cells() >= min_cells ? pool : nullptr;
-    pool_ = configured_pool_;
+  /// The same for the light loops (the velocity, constraint and advection
+  /// phases' gathers, 5-15 ns a cell or node). They gain on 2 threads only
+  /// where the two cores share a cache: on this project's 2-core machine,
+  /// whose cores at times do not, silo_seed's velocity phase (1,680 cells)
+  /// took 0.026 s on the pool against 0.034 s on one thread at one time and
+  /// 0.052 s at another; at 15,120 cells 0.222 against 0.211 s, at 42,000
+  /// 0.177 against 0.218 s (docs/benchmarks.md, session 10).
+  static constexpr size_t kMinCellsForLightLoops = 32768;
+  /// The threads of the continuum's loops over cells and nodes: the heavy
+  /// ones on grids of at least min_cells cells, the light ones on grids of at
+  /// least min_light_cells; null runs them on the calling thread. Not owned;
+  /// the bits of every result are the same for any pool (each cell or node
+  /// computes alone, blocks fixed by the grid).
+  void set_pool(WorkerPool* pool, size_t min_cells = kMinCellsForPool,
+                size_t min_light_cells = kMinCellsForLightLoops) {
+    pool_ = grid_.cells() >= min_cells ? pool : nullptr;
+    light_pool_ = grid_.cells() >= min_light_cells ? pool : nullptr;
   }
 
   // --- boundary commands (take effect at the next step) ---
@@ -176,10 +185,6 @@ class ContinuumSolver {
   /// stress_cell_ from the current fill and phi (they hold still from the
   /// velocity phase to the end of the stress phase).
   void mark_stress_cells();
-  /// pool_ for the next step: configured_pool_ or none, as tuner_ says.
-  void choose_pool();
-  /// Tells tuner_ the wall time of the step begun at `started`.
-  void record_step_time(std::chrono::steady_clock::time_point started);
   /// dt from the CFL limits, or numerics.dt when `forced`.
   void update_time_step(bool forced);
   /// Fill of every cell from the level set and the plate (solid_fraction_).
@@ -199,20 +204,22 @@ class ContinuumSolver {
   /// the bits do not depend on the blocks or the threads.
   template <class Task>
   void for_blocks_of(WorkerPool* pool, size_t n, size_t block, const Task& task) const;
-  /// task(first, end) over the cells, blocks of kCellBlock cells.
+  /// task(first, end) over the cells, blocks of kCellBlock cells: a heavy loop (pool_).
+  template <class Task>
+  void for_heavy_cell_blocks(const Task& task) const;
+  /// The same for a light loop (light_pool_).
   template <class Task>
   void for_cell_blocks(const Task& task) const;
   /// task(k_first, k_end) over rows k of `rows` rows of `row_size` items each
   /// (the cell rows: nz of nx; the node rows: nz + 1 of nx + 1; plane grids),
-  /// about kCellBlock items per block.
+  /// about kCellBlock items per block: a light loop (light_pool_).
   template <class Task>
   void for_row_blocks(int rows, size_t row_size, const Task& task) const;
 
   Scene scene_;
   Grid grid_;
-  WorkerPool* configured_pool_ = nullptr;  ///< set_pool()'s pool for this grid (null: none)
-  WorkerPool* pool_ = nullptr;             ///< this step's loops: configured_pool_ or null (tuner_)
-  PoolTuner tuner_;                        ///< pool or calling thread, whichever runs the steps faster
+  WorkerPool* pool_ = nullptr;        ///< threads of the heavy per-cell loops (null: this thread)
+  WorkerPool* light_pool_ = nullptr;  ///< threads of the light loops (null: this thread)
   ElasticModuli moduli_;
   YieldLaw yield_;
   Boundaries boundaries_;
