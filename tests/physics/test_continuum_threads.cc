@@ -29,8 +29,8 @@ Drained drain(const std::string& rheology, int y_layers, int threads) {
                             "discrete.enabled=false"});
   ContinuumSolver solver(scene);
   WorkerPool pool(threads);
-  // Every loop on the pool: the seed's 1,680 cells are below the default thresholds.
-  if (threads > 1) solver.set_pool(&pool, 0, 0);
+  // Every loop on the pool: the seed's 1,680 cells are below the default threshold.
+  if (threads > 1) solver.set_pool(&pool, 0);
   const EquilibriumReport equilibrium = solver.relax_to_equilibrium();
   solver.set_orifice_open(true);
   for (int n = 0; n < 150; ++n) solver.step();

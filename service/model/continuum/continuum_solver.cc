@@ -261,18 +261,13 @@ template <class Task>
 }
 
 template <class Task>
-void ContinuumSolver::for_heavy_cell_blocks(const Task& task) const {
+void ContinuumSolver::for_cell_blocks(const Task& task) const {
   for_blocks_of(pool_, grid_.cells(), kCellBlock, task);
 }
 
 template <class Task>
-void ContinuumSolver::for_cell_blocks(const Task& task) const {
-  for_blocks_of(light_pool_, grid_.cells(), kCellBlock, task);
-}
-
-template <class Task>
 void ContinuumSolver::for_row_blocks(int rows, size_t row_size, const Task& task) const {
-  for_blocks_of(light_pool_, size_t(rows), std::max<size_t>(1, kCellBlock / row_size),
+  for_blocks_of(pool_, size_t(rows), std::max<size_t>(1, kCellBlock / row_size),
                 [&](size_t first, size_t end) { task(int(first), int(end)); });
 }
 
@@ -379,7 +374,7 @@ void ContinuumSolver::update_velocity(bool frozen) {
   }
 
   // u += dt (f / m - (u.grad)u), the x and y components divided as a pair.
-  for_blocks_of(light_pool_, g.nodes(), kCellBlock, [&](size_t first, size_t end) {
+  for_blocks_of(pool_, g.nodes(), kCellBlock, [&](size_t first, size_t end) {
     for (size_t n = first; n < end; ++n) {
       double* un = &state_.velocity[3 * n];
       const double m = mass[n];
@@ -561,8 +556,8 @@ void ContinuumSolver::trial_stress(bool frozen) {
   const double dt = state_.dt;
   mark_stress_cells();
   if (!frozen) {
-    cell_velocities(g, state_.velocity, cell_velocity_, light_pool_);
-    advect_upwind(g, cell_velocity_, dt, 6, state_.stress, &stress_cell_, stress_before_advection_, light_pool_);
+    cell_velocities(g, state_.velocity, cell_velocity_, pool_);
+    advect_upwind(g, cell_velocity_, dt, 6, state_.stress, &stress_cell_, stress_before_advection_, pool_);
   }
   rotated_.resize(g.cells());
   trial_.resize(g.cells());
@@ -625,7 +620,7 @@ void ContinuumSolver::trial_stress(bool frozen) {
   };
   cell_list_.resize(g.cells());
   rotation_pairs_.resize(15 * (g.cells() / 2 + 1));
-  for_heavy_cell_blocks([&](size_t first, size_t end) {
+  for_cell_blocks([&](size_t first, size_t end) {
     // The block's cells carrying stress, with their (i, j, k), in its own slots
     // of cell_list_; pair t / 2 is (t, t + 1), or (t, t) for a lone last cell.
     CellAt* cells = &cell_list_[first];
@@ -671,7 +666,7 @@ void ContinuumSolver::plastic_update() {
   const Grid& g = grid_;
   const double dt = state_.dt;
   const double damping_time = scene_.numerics.elastic_damping * g.h / wave_speed_, damping = damping_time / dt;
-  for_heavy_cell_blocks([&](size_t first, size_t end) {
+  for_cell_blocks([&](size_t first, size_t end) {
     for (size_t c = first; c < end; ++c) {
       double* stress = &state_.stress[6 * c];
       double* viscous = &state_.viscous_stress[6 * c];
@@ -716,7 +711,7 @@ void ContinuumSolver::transport() {
   plate_before_ = solid_fraction_;
   // The surface and the plate move first (level_set_before_ gets the old level
   // set); phi then follows the solid volume.
-  advect_upwind(g, cell_velocity_, dt, 1, state_.level_set, nullptr, level_set_before_, light_pool_);
+  advect_upwind(g, cell_velocity_, dt, 1, state_.level_set, nullptr, level_set_before_, pool_);
   if ((state_.step + 1) % scene_.numerics.reinit_every == 0) reinitialize_level_set(g, state_.level_set);
   update_solid_fraction();
   recompute_fill();

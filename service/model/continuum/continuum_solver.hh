@@ -60,29 +60,23 @@ class ContinuumSolver {
   /// Steps until time() == t: the last steps are shortened to land on it.
   void advance_to(double t);
 
-  /// Grids smaller than this run their heavy per-cell loops (the elastic
-  /// trial and the plastic update, ~45 ns a cell) on the calling thread even
-  /// with a pool: the hand-off costs what the loop saves. silo_w40 (320
-  /// cells): slower on the pool; silo_seed (1,680 cells), 2 threads: the
-  /// stress phase 0.094 s on one thread, 0.054-0.082 s on the pool.
-  static constexpr size_t kMinCellsForPool = 1024;
-  /// The same for the light loops (the velocity, constraint and advection
-  /// phases' gathers, 5-15 ns a cell or node). They gain on 2 threads only
-  /// where the two cores share a cache: on this project's 2-core machine,
-  /// whose cores at times do not, silo_seed's velocity phase (1,680 cells)
-  /// took 0.026 s on the pool against 0.034 s on one thread at one time and
-  /// 0.052 s at another; at 15,120 cells 0.222 against 0.211 s, at 42,000
-  /// 0.177 against 0.218 s (docs/benchmarks.md, session 10).
-  static constexpr size_t kMinCellsForLightLoops = 32768;
-  /// The threads of the continuum's loops over cells and nodes: the heavy
-  /// ones on grids of at least min_cells cells, the light ones on grids of at
-  /// least min_light_cells; null runs them on the calling thread. Not owned;
-  /// the bits of every result are the same for any pool (each cell or node
-  /// computes alone, blocks fixed by the grid).
-  void set_pool(WorkerPool* pool, size_t min_cells = kMinCellsForPool,
-                size_t min_light_cells = kMinCellsForLightLoops) {
+  /// Grids smaller than this run the continuum's loops on the calling thread
+  /// even with a pool: the hand-off costs what the loops save. How much it
+  /// costs depends on the machine: on this project's 2-core VM, silo_seed's
+  /// continuum alone (1,680 cells, 20 tau) took 0.25 s on 2 threads against
+  /// 0.33 s on one at one time, and 0.41 s at another, when a cache line took
+  /// 330 ns to go from one core to the other and back; with a session
+  /// writer's thread beside the two, pushing the loops to the pool made
+  /// push_seed slower even where a timed choice picked it. At 42,000 cells
+  /// every phase gained at the slow time (velocity 0.218 -> 0.177 s, stress
+  /// 0.553 -> 0.344 s; docs/benchmarks.md, session 10).
+  static constexpr size_t kMinCellsForPool = 16384;
+  /// The threads of the continuum's loops over cells and nodes of grids with
+  /// at least min_cells cells: null runs them on the calling thread. Not
+  /// owned; the bits of every result are the same for any pool (each cell or
+  /// node computes alone, blocks fixed by the grid).
+  void set_pool(WorkerPool* pool, size_t min_cells = kMinCellsForPool) {
     pool_ = grid_.cells() >= min_cells ? pool : nullptr;
-    light_pool_ = grid_.cells() >= min_light_cells ? pool : nullptr;
   }
 
   // --- boundary commands (take effect at the next step) ---
@@ -204,22 +198,18 @@ class ContinuumSolver {
   /// the bits do not depend on the blocks or the threads.
   template <class Task>
   void for_blocks_of(WorkerPool* pool, size_t n, size_t block, const Task& task) const;
-  /// task(first, end) over the cells, blocks of kCellBlock cells: a heavy loop (pool_).
-  template <class Task>
-  void for_heavy_cell_blocks(const Task& task) const;
-  /// The same for a light loop (light_pool_).
+  /// task(first, end) over the cells, blocks of kCellBlock cells.
   template <class Task>
   void for_cell_blocks(const Task& task) const;
   /// task(k_first, k_end) over rows k of `rows` rows of `row_size` items each
   /// (the cell rows: nz of nx; the node rows: nz + 1 of nx + 1; plane grids),
-  /// about kCellBlock items per block: a light loop (light_pool_).
+  /// about kCellBlock items per block.
   template <class Task>
   void for_row_blocks(int rows, size_t row_size, const Task& task) const;
 
   Scene scene_;
   Grid grid_;
-  WorkerPool* pool_ = nullptr;        ///< threads of the heavy per-cell loops (null: this thread)
-  WorkerPool* light_pool_ = nullptr;  ///< threads of the light loops (null: this thread)
+  WorkerPool* pool_ = nullptr;  ///< threads of the loops over cells and nodes (null: this thread)
   ElasticModuli moduli_;
   YieldLaw yield_;
   Boundaries boundaries_;
