@@ -17,9 +17,10 @@
 // caller returns when all blocks are done (no lock on the way, and no wait
 // for a worker that took no block). With the shares, the same thread
 // usually runs the same blocks job after job, so the data a loop writes is
-// in the cache of the core that reads it in the next loop: on a machine
-// whose two cores share no cache, handing the blocks out in order made the
-// continuum's short loops slower on 2 threads than on one.
+// in the cache of the core that reads it in the next loop: on this
+// project's 2-core VM, whose cores at times share no cache, silo_seed's
+// relaxation at 2 threads took 0.525 s with the blocks handed out in order
+// and 0.459 s with the shares (docs/benchmarks.md, session 10).
 // Between jobs a worker spins for kSpinMicroseconds, then sleeps on a
 // condition variable until the next job (a silo at rest costs no core).
 #pragma once

@@ -250,24 +250,24 @@ void ContinuumSolver::update_time_step(bool forced) {
 // ---------------------------------------------------------------- phases
 
 template <class Task>
-[[gnu::flatten]] void ContinuumSolver::for_blocks_of(WorkerPool* pool, size_t n, size_t block, const Task& task) const {
+[[gnu::flatten]] void ContinuumSolver::for_blocks_of(size_t n, size_t block, const Task& task) const {
   // Every index computes alone: one range on this thread (flatten: the loop
   // inlined here, as it was before it had a pool), or fixed blocks on the pool.
-  if (!pool) {
+  if (!pool_) {
     task(size_t(0), n);
     return;
   }
-  for_ranges(pool, n, block, task);
+  for_ranges(pool_, n, block, task);
 }
 
 template <class Task>
 void ContinuumSolver::for_cell_blocks(const Task& task) const {
-  for_blocks_of(pool_, grid_.cells(), kCellBlock, task);
+  for_blocks_of(grid_.cells(), kCellBlock, task);
 }
 
 template <class Task>
 void ContinuumSolver::for_row_blocks(int rows, size_t row_size, const Task& task) const {
-  for_blocks_of(pool_, size_t(rows), std::max<size_t>(1, kCellBlock / row_size),
+  for_blocks_of(size_t(rows), std::max<size_t>(1, kCellBlock / row_size),
                 [&](size_t first, size_t end) { task(int(first), int(end)); });
 }
 
@@ -374,7 +374,7 @@ void ContinuumSolver::update_velocity(bool frozen) {
   }
 
   // u += dt (f / m - (u.grad)u), the x and y components divided as a pair.
-  for_blocks_of(pool_, g.nodes(), kCellBlock, [&](size_t first, size_t end) {
+  for_blocks_of(g.nodes(), kCellBlock, [&](size_t first, size_t end) {
     for (size_t n = first; n < end; ++n) {
       double* un = &state_.velocity[3 * n];
       const double m = mass[n];

@@ -192,12 +192,12 @@ class ContinuumSolver {
   /// uniform strain rate) are untouched; wall nodes are left to their constraint.
   void damp_hourglass();
 
-  /// task(first, end) over [0, n) in blocks of `block` on `pool`, or all of
+  /// task(first, end) over [0, n) in blocks of `block` on pool_, or all of
   /// [0, n) in one call on this thread (no pool), so the loop inlines. Every
   /// loop given to it writes each index's own outputs only (gather form), so
   /// the bits do not depend on the blocks or the threads.
   template <class Task>
-  void for_blocks_of(WorkerPool* pool, size_t n, size_t block, const Task& task) const;
+  void for_blocks_of(size_t n, size_t block, const Task& task) const;
   /// task(first, end) over the cells, blocks of kCellBlock cells.
   template <class Task>
   void for_cell_blocks(const Task& task) const;
