@@ -25,6 +25,7 @@
 // condition variable until the next job (a silo at rest costs no core).
 #pragma once
 
+#include <algorithm>
 #include <atomic>
 #include <condition_variable>
 #include <cstddef>
@@ -99,5 +100,26 @@ class WorkerPool {
 /// [0, n), on `pool` (null: in order on the calling thread). The ranges depend
 /// on n and block only, never on the thread count.
 void for_ranges(WorkerPool* pool, size_t n, size_t block, const std::function<void(size_t, size_t)>& task);
+
+/// for_ranges for a loop whose every index writes only its own outputs, so
+/// its bits do not depend on the ranges: with no pool, task(0, n) runs once on
+/// the calling thread, inlined here (flatten: no std::function per block).
+template <class Task>
+[[gnu::flatten]] inline void for_ranges_inline(WorkerPool* pool, size_t n, size_t block, const Task& task) {
+  if (!pool) {
+    task(size_t(0), n);
+    return;
+  }
+  for_ranges(pool, n, block, task);
+}
+
+/// task(row_first, row_end) over `rows` rows of `row_size` items each, in
+/// blocks of whole rows of about `items` items (at least one row), as
+/// for_ranges_inline.
+template <class Task>
+inline void for_row_ranges(WorkerPool* pool, int rows, size_t row_size, size_t items, const Task& task) {
+  for_ranges_inline(pool, size_t(rows), std::max<size_t>(1, items / row_size),
+                    [&](size_t first, size_t end) { task(int(first), int(end)); });
+}
 
 }  // namespace granflow

@@ -106,16 +106,6 @@ void Boundaries::constrain_base_node(double closed, double outflow_cap, Eigen::V
   u.y() -= reduce * u.y() / slip;
 }
 
-bool Boundaries::is_constrained(const ContinuumState& state, int i, int k) const {
-  if (i == 0 || i == grid_.nx) return true;
-  if (k == 0 && node_open_fraction(state, i) < 1.0) return true;
-  if (has_plate() && grid_.node_z(k) <= state.plate_height + 1e-9 * grid_.h) {
-    const double x = grid_.node_x(i);
-    if (plate_coverage(std::max(0.0, x - 0.5 * grid_.h), std::min(grid_.width(), x + 0.5 * grid_.h)) > 0) return true;
-  }
-  return false;
-}
-
 const Boundaries::Columns& Boundaries::columns(const ContinuumState& state) const {
   Columns& cols = columns_;
   if (cols.valid && cols.orifice_open == state.orifice_open && cols.orifice_width == state.orifice_width &&
@@ -144,7 +134,8 @@ const Boundaries::Columns& Boundaries::columns(const ContinuumState& state) cons
 }
 
 const std::vector<char>& Boundaries::constrained_nodes(const ContinuumState& state) const {
-  // is_constrained below, with the base's open fractions and the plate's cover from columns().
+  // A wall column, a base node not wholly over the slot, or a node at or
+  // below the plate's top in a column the plate covers.
   const Columns& cols = columns(state);
   if (cols.constrained_valid) return cols.constrained;
   std::vector<char>& constrained = columns_.constrained;

@@ -43,10 +43,10 @@ class Boundaries {
   /// Applies the wall, base and plate constraints to the trial node velocities.
   void constrain(ContinuumState& state) const;
 
-  /// True when node (i, k) carries any wall constraint (its force includes a reaction).
-  bool is_constrained(const ContinuumState& state, int i, int k) const;
-  /// Per node n = (i, j, k): is_constrained(state, i, k). Kept until the
-  /// orifice state or the plate height changes.
+  /// Per node: 1 where the node carries a wall constraint (its force includes
+  /// a reaction): the side walls, the closed base, the plate. Kept until the
+  /// orifice state or the plate height changes; not to be first called from
+  /// two threads at once (it fills its cache).
   const std::vector<char>& constrained_nodes(const ContinuumState& state) const;
 
  private:
@@ -76,7 +76,7 @@ class Boundaries {
     std::vector<double> base_closed;   ///< 1 - node_open
     std::vector<double> outflow_cap;   ///< largest downward speed over the slot, sqrt(g d)
     std::vector<double> plate_cover;   ///< plate coverage of the node's half-cells, 0..1
-    std::vector<char> constrained;     ///< per node: is_constrained (filled by constrained_nodes())
+    std::vector<char> constrained;     ///< per node: constrained (filled by constrained_nodes())
     bool constrained_valid = false;    ///< constrained is filled for this state
   };
   const Columns& columns(const ContinuumState& state) const;

@@ -21,8 +21,6 @@ namespace {
 constexpr double kPhiMax = 0.74;
 /// Below this fill a cell's phi is not solid / fill (too noisy), d^3 / d^3.
 constexpr double kMinFillForPhi = 0.05;
-/// Cells per block of the threaded per-cell loops (a function of the grid only).
-constexpr size_t kCellBlock = 256;
 
 /// Initial packing fraction at height z: the scene's profile (piecewise linear,
 /// constant beyond its ends) or its uniform value.
@@ -250,25 +248,13 @@ void ContinuumSolver::update_time_step(bool forced) {
 // ---------------------------------------------------------------- phases
 
 template <class Task>
-[[gnu::flatten]] void ContinuumSolver::for_blocks_of(size_t n, size_t block, const Task& task) const {
-  // Every index computes alone: one range on this thread (flatten: the loop
-  // inlined here, as it was before it had a pool), or fixed blocks on the pool.
-  if (!pool_) {
-    task(size_t(0), n);
-    return;
-  }
-  for_ranges(pool_, n, block, task);
-}
-
-template <class Task>
 void ContinuumSolver::for_cell_blocks(const Task& task) const {
-  for_blocks_of(grid_.cells(), kCellBlock, task);
+  for_ranges_inline(pool_, grid_.cells(), kCellBlock, task);
 }
 
 template <class Task>
 void ContinuumSolver::for_row_blocks(int rows, size_t row_size, const Task& task) const {
-  for_blocks_of(size_t(rows), std::max<size_t>(1, kCellBlock / row_size),
-                [&](size_t first, size_t end) { task(int(first), int(end)); });
+  for_row_ranges(pool_, rows, row_size, kCellBlock, task);
 }
 
 void ContinuumSolver::update_velocity(bool frozen) {
@@ -374,7 +360,7 @@ void ContinuumSolver::update_velocity(bool frozen) {
   }
 
   // u += dt (f / m - (u.grad)u), the x and y components divided as a pair.
-  for_blocks_of(g.nodes(), kCellBlock, [&](size_t first, size_t end) {
+  for_ranges_inline(pool_, g.nodes(), kCellBlock, [&](size_t first, size_t end) {
     for (size_t n = first; n < end; ++n) {
       double* un = &state_.velocity[3 * n];
       const double m = mass[n];
@@ -393,7 +379,6 @@ void ContinuumSolver::update_velocity(bool frozen) {
 
 void ContinuumSolver::damp_hourglass() {
   const Grid& g = grid_;
-  const double volume = g.cell_volume();
   // numerics.hourglass is the fraction removed per reference step
   // dt_ref = 0.5 h / c_p (the default CFL step at rest); a step dt removes
   // 1 - (1 - hourglass)^(dt / dt_ref), so the damping per unit time, and with it
@@ -403,12 +388,10 @@ void ContinuumSolver::damp_hourglass() {
   const double alpha = 1.0 - std::pow(1.0 - scene_.numerics.hourglass, state_.dt / dt_ref);
   if (alpha > 0) {
     const std::vector<char>& constrained = boundaries_.constrained_nodes(state_);
+    // The node masses and cell shares of this step's update_velocity (phi and
+    // fill hold still until the transport).
     const std::vector<double>& mass = state_.node_mass;
-    std::vector<double>& share = cell_share_;
-    share.resize(g.cells());
-    for_cell_blocks([&](size_t first, size_t end) {
-      for (size_t c = first; c < end; ++c) share[c] = kSolidDensity * state_.phi[c] * state_.fill[c] * volume / 8.0;
-    });
+    const std::vector<double>& share = cell_share_;
     std::vector<double>& delta = hourglass_scratch_;
     if (g.ny == 1) {
       // Plane: each cell's mode from the velocities before any change, then
@@ -577,14 +560,9 @@ void ContinuumSolver::trial_stress(bool frozen) {
   // its rotation Q and strain rate D (most divisions), the trial from them (the
   // products), and the local fluidity (square roots and divisions).
   auto rotations = [&](const CellAt& cell0, const CellAt& cell1, DoublePair Q[9], DoublePair D[6]) {
-    double L0[9], L1[9];
-    if (g.ny == 1) {
-      plane_velocity_gradient(g, state_.velocity, cell0.i, cell0.k, L0);
-      plane_velocity_gradient(g, state_.velocity, cell1.i, cell1.k, L1);
-    } else {
-      velocity_gradient(g, state_.velocity, cell0.i, cell0.j, cell0.k, L0);
-      velocity_gradient(g, state_.velocity, cell1.i, cell1.j, cell1.k, L1);
-    }
+    double L0[9], L1[9];  // velocity_gradient takes the plane form on ny = 1
+    velocity_gradient(g, state_.velocity, cell0.i, cell0.j, cell0.k, L0);
+    velocity_gradient(g, state_.velocity, cell1.i, cell1.j, cell1.k, L1);
     DoublePair L[9];
     for (int q = 0; q < 9; ++q) L[q] = make_pair_of(L0[q], L1[q]);
     rotation_and_strain_rate_of(L, dt, Q, D);
@@ -806,12 +784,13 @@ double ContinuumSolver::bulk_residual() const {
   const size_t row_size = size_t(g.nx + 1) * g.ny, blocks_at_most = size_t(g.nz) + 1;
   std::vector<double>& worst_of_block = residual_scratch_;
   worst_of_block.assign(blocks_at_most, 0.0);
+  const std::vector<char>& constrained = boundaries_.constrained_nodes(state_);  // before the threads read it
   for_row_blocks(g.nz, row_size, [&](int k_first, int k_end) {
   double worst = 0;  // written to its slot once (slots of two threads share a cache line)
   for (int k = std::max(k_first, 1); k < k_end; ++k)
     for (int j = 0; j < g.ny; ++j)
       for (int i = 1; i < g.nx; ++i) {
-        if (boundaries_.is_constrained(state_, i, k)) continue;
+        if (constrained[g.node(i, j, k)]) continue;
         bool bulk = true;
         for (int dk = -1; dk <= 0 && bulk; ++dk)
           for (int dj = -1; dj <= 0 && bulk; ++dj)

@@ -190,20 +190,17 @@ class ContinuumSolver {
   /// departs from the linear field of its cells (mass-weighted): the spurious
   /// zero-strain modes of the Wilkins layout. Linear fields (rigid motion,
   /// uniform strain rate) are untouched; wall nodes are left to their constraint.
+  /// Uses the node masses and cell shares compute_node_mass() left.
   void damp_hourglass();
 
-  /// task(first, end) over [0, n) in blocks of `block` on pool_, or all of
-  /// [0, n) in one call on this thread (no pool), so the loop inlines. Every
-  /// loop given to it writes each index's own outputs only (gather form), so
-  /// the bits do not depend on the blocks or the threads.
-  template <class Task>
-  void for_blocks_of(size_t n, size_t block, const Task& task) const;
-  /// task(first, end) over the cells, blocks of kCellBlock cells.
+  /// task(first, end) over the cells, blocks of kCellBlock cells, on pool_ or
+  /// this thread (for_ranges_inline: every loop given to it writes each
+  /// index's own outputs only, so the bits do not depend on the blocks).
   template <class Task>
   void for_cell_blocks(const Task& task) const;
   /// task(k_first, k_end) over rows k of `rows` rows of `row_size` items each
   /// (the cell rows: nz of nx; the node rows: nz + 1 of nx + 1; plane grids),
-  /// about kCellBlock items per block.
+  /// about kCellBlock items per block (for_row_ranges).
   template <class Task>
   void for_row_blocks(int rows, size_t row_size, const Task& task) const;
 

@@ -15,19 +15,10 @@ std::vector<double> cell_velocities(const Grid& g, const std::vector<double>& no
 }
 
 namespace {
-/// Cells per block of the threaded loops (about; whole rows of a grid).
-constexpr size_t kCellBlock = 256;
-
-/// task(k_first, k_end) over the cell rows k (nx ny cells each) in blocks of
-/// about kCellBlock cells on `pool`, or all rows in one call (no pool).
+/// task(k_first, k_end) over the cell rows k (nx ny cells each), on `pool` or this thread.
 template <class Task>
 void for_cell_rows(const Grid& g, WorkerPool* pool, const Task& task) {
-  if (!pool) {
-    task(0, g.nz);
-    return;
-  }
-  const size_t rows_per_block = std::max<size_t>(1, kCellBlock / (size_t(g.nx) * g.ny));
-  for_ranges(pool, size_t(g.nz), rows_per_block, [&](size_t first, size_t end) { task(int(first), int(end)); });
+  for_row_ranges(pool, g.nz, size_t(g.nx) * g.ny, kCellBlock, task);
 }
 }  // namespace
 

@@ -14,6 +14,11 @@
 
 namespace granflow {
 
+/// Cells (or nodes) per block of the continuum's threaded loops, about: blocks
+/// of whole rows, a function of the grid only. Even, so that a pair of cells
+/// worked together (double_pair.hh) stays in one block.
+inline constexpr size_t kCellBlock = 256;
+
 /// Velocity at every cell centre, from the node velocities (3 per cell).
 std::vector<double> cell_velocities(const Grid& g, const std::vector<double>& node_velocity);
 /// The same into `out` (resized to 3 per cell), cell rows in blocks on `pool`
