@@ -299,27 +299,27 @@ int run_command(const RunOptions& o) {
       if (summary.status != e.what()) logger("io")->error("{}: the last frames were not written: {}", o.out, e.what());
     }
     summary.frames = writer->frames(), summary.snapshots = writer->snapshots();
-    if (writer->failed())
+    if (writer->failed()) {
       logger("io")->error("{}: the session stopped at a failed write and was never closed; its {} frames and {} "
                           "particle snapshots written before are on disk: repair it with "
                           "`h5clear -s --increment {}` (hdf5-tools; docs/session.md) before opening it, then "
                           "`granflow xdmf {}` makes its ParaView sidecar",
                           o.out, summary.frames, summary.snapshots, o.out, o.out);
-  }
-  if (writer && summary.frames > 0 && !writer->failed()) {
-    // The ParaView sidecar of what was recorded, also after an interrupt or a
-    // failure of the model (a failed write leaves none: the session needs its
-    // repair first, and the disk that refused it would likely refuse the sidecar).
-    try {
-      const Stopwatch xdmf_clock;
-      const XdmfSidecar s = writer->finish_sidecar();
-      logger("io")->info("XDMF sidecar {} ({} frames, {} particle snapshots, {:.3g} MB, {:.3g} s)", s.xdmf_path,
-                         s.frames, s.snapshots, double(s.bytes) / 1e6, xdmf_clock.seconds());
-    } catch (const std::exception& e) {
-      logger("io")->error("XDMF sidecar not written: {}", e.what());
-      if (!failure) {  // else the run's own failure decides the status and the exit code
-        summary.status = std::string("XDMF sidecar not written: ") + e.what();
-        failure = std::current_exception();
+    } else if (summary.frames > 0) {
+      // The ParaView sidecar of what was recorded, also after an interrupt or a
+      // failure of the model (a failed write leaves none: the session needs its
+      // repair first, and the disk that refused it would likely refuse the sidecar).
+      try {
+        const Stopwatch xdmf_clock;
+        const XdmfSidecar s = writer->finish_sidecar();
+        logger("io")->info("XDMF sidecar {} ({} frames, {} particle snapshots, {:.3g} MB, {:.3g} s)", s.xdmf_path,
+                           s.frames, s.snapshots, double(s.bytes) / 1e6, xdmf_clock.seconds());
+      } catch (const std::exception& e) {
+        logger("io")->error("XDMF sidecar not written: {}", e.what());
+        if (!failure) {  // else the run's own failure decides the status and the exit code
+          summary.status = std::string("XDMF sidecar not written: ") + e.what();
+          failure = std::current_exception();
+        }
       }
     }
   }

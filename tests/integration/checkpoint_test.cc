@@ -394,9 +394,7 @@ TEST(Checkpoint, KilledWhileWritingLeavesNoBrokenCheckpoint) {
       EXPECT_NO_THROW(read_checkpoint(f));
     }
     // A partial file only under the temporary name, and only for the write in progress.
-    std::vector<std::string> partial;
-    for (const auto& e : fs::directory_iterator(dir))
-      if (e.path().filename().string().find(".tmp-") != std::string::npos) partial.push_back(e.path().string());
+    const std::vector<std::string> partial = test::temporary_files(dir);
     if (in_progress) {
       EXPECT_LE(partial.size(), 1u);
       for (const std::string& p : partial)

@@ -104,12 +104,6 @@ std::string h5dump(const std::string& dir, const std::string& file) {
   return r.out;
 }
 
-/// No sidecar temporaries in `dir` (a companion being built is renamed into place or removed).
-void expect_no_sidecar_temporaries(const std::string& dir) {
-  for (const auto& entry : std::filesystem::directory_iterator(dir))
-    EXPECT_EQ(entry.path().filename().string().find(".tmp-"), std::string::npos) << entry.path();
-}
-
 /// The documented repair of a recording that was never closed (docs/session.md).
 granflow::test::ProcessResult h5clear(const std::string& path) {
   return granflow::test::run_process({"/usr/bin/h5clear", "-s", "--increment", path});
@@ -336,7 +330,8 @@ TEST(DaemonRecording, EachPartsSidecarIsTheOneItsClosedFileGives) {
   }
   EXPECT_GE(parts, 3) << daemon->err();
   EXPECT_GT(snapshots, 0) << "no part listed a particle snapshot";
-  expect_no_sidecar_temporaries(dir.path());
+  // No sidecar temporaries (a companion being built is renamed into place or removed).
+  EXPECT_EQ(granflow::test::temporary_files(dir.path()), std::vector<std::string>{});
 }
 
 TEST(DaemonRecording, ASidecarThatCannotBeWrittenLeavesTheRecordingWhole) {
@@ -369,7 +364,8 @@ TEST(DaemonRecording, ASidecarThatCannotBeWrittenLeavesTheRecordingWhole) {
   }
   EXPECT_TRUE(std::filesystem::exists(dir.file("run-001.xdmf")));
   EXPECT_TRUE(std::filesystem::exists(dir.file("run-001.xdmf.h5")));
-  expect_no_sidecar_temporaries(dir.path());
+  // No sidecar temporaries (a companion being built is renamed into place or removed).
+  EXPECT_EQ(granflow::test::temporary_files(dir.path()), std::vector<std::string>{});
 }
 
 TEST(DaemonRecording, SigkillAtRandomMomentsKeepsEveryFlushedFrame) {

@@ -32,14 +32,6 @@ test::ProcessResult paraview_check(const std::string& xdmf, const std::string& h
   return test::run_process({PVPYTHON, "--force-offscreen-rendering", kReaderCheck, xdmf, h5});
 }
 
-/// Names in `dir` that look like a sidecar's temporary files.
-std::vector<std::string> temporaries(const std::string& dir) {
-  std::vector<std::string> found;
-  for (const auto& e : fs::directory_iterator(dir))
-    if (e.path().filename().string().find(".tmp-") != std::string::npos) found.push_back(e.path().string());
-  return found;
-}
-
 /// How many frame grids an XDMF file lists.
 size_t frame_grids(const std::string& xdmf) {
   const std::string text = test::read_text(xdmf);
@@ -74,7 +66,7 @@ TEST_F(Xdmf, RunWritesTheSidecarAndParaViewReadsIt) {
   ASSERT_TRUE(fs::exists(xdmf));
   ASSERT_TRUE(fs::exists(xdmf + ".h5"));
   EXPECT_EQ(frame_grids(xdmf), 5u);  // t = 0, 0.25, 0.5, 0.75, 1
-  EXPECT_TRUE(temporaries(tmp_->path()).empty());
+  EXPECT_TRUE(test::temporary_files(tmp_->path()).empty());
   const auto r = paraview_check(xdmf, session_);
   std::cout << r.out;
   EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
@@ -95,7 +87,7 @@ TEST_F(Xdmf, CommandWritesElsewhereWithoutTouchingTheSession) {
   EXPECT_NE(r.err.find("5 frames, 4 particle snapshots"), std::string::npos) << r.err;
   EXPECT_EQ(test::read_text(session_), before);  // byte for byte
   EXPECT_TRUE(fs::exists(xdmf + ".h5"));
-  EXPECT_TRUE(temporaries(tmp_->file("elsewhere/deeper")).empty());
+  EXPECT_TRUE(test::temporary_files(tmp_->file("elsewhere/deeper")).empty());
   // The companion names the session by a relative path: the reader must find it from there.
   const auto check = paraview_check(xdmf, session_);
   EXPECT_EQ(check.exit_code, 0) << check.out << check.err;
@@ -133,7 +125,7 @@ TEST_F(Xdmf, BadSessionsExit65AndUnwritableOutputs74) {
   EXPECT_EQ(r.exit_code, 64) << r.err;
   EXPECT_EQ(test::read_text(session_), whole);
   for (const char* left : {"notes.xdmf", "cut.xdmf", "cc.xdmf"}) EXPECT_FALSE(fs::exists(tmp_->file(left))) << left;
-  EXPECT_TRUE(temporaries(tmp_->path()).empty());
+  EXPECT_TRUE(test::temporary_files(tmp_->path()).empty());
   r = granflow({"xdmf", "--help"});
   EXPECT_EQ(r.exit_code, 0);
   EXPECT_NE(r.out.find("ParaView"), std::string::npos) << r.out;

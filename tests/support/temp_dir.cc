@@ -36,4 +36,11 @@ std::string read_text(const std::string& path) {
   return s.str();
 }
 
+std::vector<std::string> temporary_files(const std::string& dir) {
+  std::vector<std::string> found;
+  for (const auto& e : std::filesystem::directory_iterator(dir))
+    if (e.path().filename().string().find(".tmp-") != std::string::npos) found.push_back(e.path().string());
+  return found;
+}
+
 }  // namespace granflow::test

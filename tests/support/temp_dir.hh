@@ -3,6 +3,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 namespace granflow::test {
 
@@ -25,5 +26,9 @@ class TempDir {
 
 /// The whole content of a file ("" if it cannot be read).
 std::string read_text(const std::string& path);
+
+/// The paths in `dir` whose names hold ".tmp-": a file being written under its
+/// temporary name (sidecars, checkpoints), or one left behind.
+std::vector<std::string> temporary_files(const std::string& dir);
 
 }  // namespace granflow::test
