@@ -6,8 +6,6 @@
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/resource.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <cmath>
 #include <csignal>
@@ -145,18 +143,14 @@ TEST(SessionWriter, KilledWriterLeavesTheFlushedFrames) {
   test::TempDir tmp;
   const std::string path = tmp.file("killed.h5");
   const Grid g = small_grid();
-  const pid_t pid = fork();
-  ASSERT_GE(pid, 0);
-  if (pid == 0) {
-    SessionWriter w(path, g, "x");
-    append(w, g, 0);
-    append(w, g, 1);
-    raise(SIGKILL);  // no close, no destructors
-    _exit(0);
-  }
-  int status = 0;
-  ASSERT_EQ(waitpid(pid, &status, 0), pid);
-  ASSERT_TRUE(WIFSIGNALED(status));
+  ASSERT_EQ(test::run_forked([&] {
+              SessionWriter w(path, g, "x");
+              append(w, g, 0);
+              append(w, g, 1);
+              raise(SIGKILL);  // no close, no destructors
+              return 0;
+            }),
+            128 + SIGKILL);
 
   H5::H5File file(path, H5F_ACC_RDONLY);
   EXPECT_EQ(test::read_all(file.openDataSet("/frames/time")), (std::vector<double>{0, 0.25}));
@@ -302,19 +296,15 @@ TEST(SessionWriter, KilledWriterLeavesTheFlushedSnapshots) {
   test::TempDir tmp;
   const std::string path = tmp.file("killed.h5");
   const Grid g = small_grid();
-  const pid_t pid = fork();
-  ASSERT_GE(pid, 0);
-  if (pid == 0) {
-    const ParticleRecording r = recording(4);
-    SessionWriter w(path, g, "x", &r);
-    w.append_particles(0.0, 0, make_particles(0, 4));
-    w.append_particles(0.5, 5, make_particles(1, 2));
-    raise(SIGKILL);
-    _exit(0);
-  }
-  int status = 0;
-  ASSERT_EQ(waitpid(pid, &status, 0), pid);
-  ASSERT_TRUE(WIFSIGNALED(status));
+  ASSERT_EQ(test::run_forked([&] {
+              const ParticleRecording r = recording(4);
+              SessionWriter w(path, g, "x", &r);
+              w.append_particles(0.0, 0, make_particles(0, 4));
+              w.append_particles(0.5, 5, make_particles(1, 2));
+              raise(SIGKILL);
+              return 0;
+            }),
+            128 + SIGKILL);
   H5::H5File file(path, H5F_ACC_RDONLY);
   EXPECT_EQ(test::read_all(file.openDataSet("/particles/all/position/time")), (std::vector<double>{0, 0.5}));
   EXPECT_EQ(test::dims(file.openDataSet("/particles/all/id/value")), (std::vector<hsize_t>{2, 4}));
